@@ -1,0 +1,54 @@
+# SPDX-License-Identifier: GPL-2.0-only
+cmake_minimum_required(VERSION 3.16)
+project(FIBER VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(FIBER_BUILD_TESTS "Build the test suite" ON)
+option(FIBER_BUILD_BENCH "Build the benchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(LAMMPS REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(LammpsSource)   # sets LAMMPS_SOURCE_DIR (matching Debian source, src/)
+
+# ---- LAMMPS-free numerics ------------------------------------------------
+add_library(fiber_numerics STATIC
+  src/FIBER/fiber_resistance.cpp
+  src/FIBER/fiber_flow.cpp)
+target_include_directories(fiber_numerics PUBLIC src/FIBER)
+target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
+
+# ---- the styles: libfiber -------------------------------------------------
+add_library(fiber SHARED
+  src/FIBER/atom_vec_fiberseg.cpp
+  src/FIBER/fix_fiber_inertialess.cpp
+  src/FIBER/compute_stress_slenderbody.cpp
+  src/FIBER/fiber_register.cpp)
+# the matching source tree first: it has the headers Debian does not install
+target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})
+target_link_libraries(fiber PUBLIC fiber_numerics LAMMPS::lammps MPI::MPI_CXX)
+target_link_options(fiber PRIVATE "LINKER:-z,nodelete")
+set_target_properties(fiber PROPERTIES CXX_VISIBILITY_PRESET default)
+
+# ---- lmp_fiber: a drop-in lmp with the styles and the plugin command ------
+add_executable(lmp_fiber src/lmp_fiber.cpp ${LAMMPS_SOURCE_DIR}/PLUGIN/plugin.cpp)
+target_compile_definitions(lmp_fiber PRIVATE LMP_PLUGIN)
+target_include_directories(lmp_fiber PRIVATE ${LAMMPS_SOURCE_DIR}/PLUGIN)
+target_link_libraries(lmp_fiber PRIVATE fiber ${CMAKE_DL_LIBS})
+set_target_properties(lmp_fiber PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+
+if(FIBER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FIBER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,53 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+   atom_style fiberseg: one atom per rigid spherocylinder segment of a fiber.
+------------------------------------------------------------------------- */
+
+#ifdef ATOM_CLASS
+// clang-format off
+AtomStyle(fiberseg,AtomVecFiberSeg);
+// clang-format on
+#else
+
+#ifndef LMP_ATOM_VEC_FIBERSEG_H
+#define LMP_ATOM_VEC_FIBERSEG_H
+
+#include "atom_vec.h"
+
+namespace LAMMPS_NS {
+
+class AtomVecFiberSeg : public AtomVec {
+ public:
+  AtomVecFiberSeg(class LAMMPS *);
+
+  void grow_pointers() override;
+  void create_atom_post(int) override;
+  void data_atom_post(int) override;
+  void unpack_restart_init(int) override;
+  int property_atom(char *) override;
+  void pack_property_atom(int, double *, int, int) override;
+
+  // names of the per-atom arrays this style adds to atom->peratom
+  static constexpr const char *HALFLEN = "halflen";
+  static constexpr const char *QUAT = "fiber_quat";
+
+  // the style's arrays, for the other FIBER styles (nullptr if not in use)
+  static double *halflen_of(class Atom *);
+  static double **quat_of(class Atom *);
+
+ private:
+  double *halflen;    // half-length l of the cylindrical part
+  double **quat;      // unit quaternion (w,x,y,z), body -> lab, axis = body e3
+  double *radius, *rmass;
+  double **omega;
+  int *num_bond;
+  int **nspecial;
+
+  void add_or_repoint(const char *name, void *address, int datatype, int cols);
+  void set_mass(int);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,220 @@
+/* ----------------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+------------------------------------------------------------------------- */
+
+#include "compute_stress_slenderbody.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "domain.h"
+#include "error.h"
+#include "fiber_flow.h"
+#include "fiber_quaternion.h"
+#include "fix_fiber_inertialess.h"
+#include "fmt/format.h"
+#include "modify.h"
+#include "update.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>    // cross products
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace {
+constexpr double MY_PI = 3.14159265358979323846;
+int axis_index(char c)
+{
+  return c == 'x' ? 0 : c == 'y' ? 1 : c == 'z' ? 2 : -1;
+}
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+ComputeStressSlenderbody::ComputeStressSlenderbody(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr),
+    maxmol(0), multi_segment(false)
+{
+  const std::string usage = "; usage: compute ID group stress/slenderbody [rp <r_p>] "
+                            "[shear <flow><gradient>, e.g. xz]";
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Compute stress/slenderbody keyword " + key + " needs a value" + usage);
+    const std::string val = arg[iarg + 1];
+    if (key == "rp") {
+      rp_fixed = utils::numeric(FLERR, val.c_str(), false, lmp);
+      if (!(rp_fixed > 0.5))
+        error->all(FLERR, fmt::format("Compute stress/slenderbody rp = {} is not allowed; the "
+                                      "fiber aspect ratio must be > 0.5 (ln 2r_p > 0)", val));
+    } else if (key == "shear") {
+      const int a = val.size() == 2 ? axis_index(val[0]) : -1;
+      const int b = val.size() == 2 ? axis_index(val[1]) : -1;
+      if (a < 0 || b < 0 || a == b)
+        error->all(FLERR, fmt::format("Compute stress/slenderbody shear {} is not allowed; give "
+                                      "flow then gradient axis, two different of x y z (e.g. "
+                                      "xz)", val));
+      flow_dir = a;
+      grad_dir = b;
+    } else {
+      error->all(FLERR, "Compute stress/slenderbody keyword " + key + " is unknown" + usage);
+    }
+  }
+  vector_flag = 1;
+  size_vector = 8;
+  extvector = 0;
+  timeflag = 1;
+  vector = new double[size_vector];
+}
+
+/* ---------------------------------------------------------------------- */
+
+void ComputeStressSlenderbody::init()
+{
+  if (!AtomVecFiberSeg::halflen_of(atom))
+    error->all(FLERR, "Compute stress/slenderbody requires atom_style fiberseg");
+  integrator = nullptr;
+  for (int i = 0; i < modify->nfix; i++)
+    if (strcmp(modify->fix[i]->style, "fiber/inertialess") == 0)
+      integrator = static_cast<FixFiberInertialess *>(modify->fix[i]);
+  if (!integrator)
+    error->all(FLERR, "Compute stress/slenderbody needs fix fiber/inertialess (it takes the "
+                      "viscosity eta0 from it)");
+  fiber_geometry();
+}
+
+/* ----------------------------------------------------------------------
+   fiber length L = sum of 2 l over its segments, r_p = L / (2 b)  (MODEL.md 1.1)
+------------------------------------------------------------------------- */
+
+void ComputeStressSlenderbody::fiber_geometry()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *molecule = atom->molecule;
+  const double *radius = atom->radius, *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const int *mask = atom->mask;
+
+  tagint mymax = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) mymax = std::max(mymax, molecule[i]);
+  MPI_Allreduce(&mymax, &maxmol, 1, MPI_LMP_TAGINT, MPI_MAX, world);
+
+  const size_t nf = static_cast<size_t>(maxmol) + 1;
+  const int n = static_cast<int>(nf);
+  std::vector<double> len_local(nf, 0.0), len(nf), rad_local(nf, 0.0), rad(nf);
+  std::vector<int> count_local(nf, 0);
+  count.assign(nf, 0);
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const tagint m = molecule[i];
+    if (m <= 0)
+      error->one(FLERR, fmt::format("Compute stress/slenderbody: atom {} has fiber ID {}; every "
+                                    "segment needs a fiber (molecule) ID > 0", atom->tag[i], m));
+    len_local[m] += 2.0 * halflen[i];
+    rad_local[m] = std::max(rad_local[m], radius[i]);
+    count_local[m]++;
+  }
+  MPI_Allreduce(len_local.data(), len.data(), n, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(rad_local.data(), rad.data(), n, MPI_DOUBLE, MPI_MAX, world);
+  MPI_Allreduce(count_local.data(), count.data(), n, MPI_INT, MPI_SUM, world);
+
+  inv_log2rp.assign(nf, 0.0);
+  multi_segment = false;
+  for (size_t m = 1; m < nf; m++) {
+    if (count[m] == 0) continue;
+    if (count[m] > 1) multi_segment = true;
+    const double rp = rp_fixed > 0.0 ? rp_fixed : len[m] / (2.0 * rad[m]);
+    if (!(rp > 0.5))
+      error->all(FLERR, fmt::format("Compute stress/slenderbody: fiber {} has aspect ratio {} "
+                                    "<= 0.5, ln(2 r_p) would not be positive", m, rp));
+    inv_log2rp[m] = 1.0 / std::log(2.0 * rp);
+  }
+  centroid_local.assign(multi_segment ? 3 * nf : 0, 0.0);
+  centroid.assign(multi_segment ? 3 * nf : 0, 0.0);
+}
+
+/* centroid of every fiber in unwrapped coordinates (MODEL.md 5.4 term b) */
+
+void ComputeStressSlenderbody::fiber_centroids()
+{
+  const int nlocal = atom->nlocal;
+  double **x = atom->x;
+  const imageint *image = atom->image;
+  const tagint *molecule = atom->molecule;
+  const int *mask = atom->mask;
+  std::fill(centroid_local.begin(), centroid_local.end(), 0.0);
+  double xu[3];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    domain->unmap(x[i], image[i], xu);
+    const tagint m = molecule[i];
+    for (int k = 0; k < 3; k++) centroid_local[3 * m + k] += xu[k] / count[m];
+  }
+  MPI_Allreduce(centroid_local.data(), centroid.data(), static_cast<int>(centroid.size()),
+                MPI_DOUBLE, MPI_SUM, world);
+}
+
+/* ----------------------------------------------------------------------
+   sigma^p = sigma^(a) + sigma^(b), MODEL.md 5.4:
+   (a) 4 pi eta0 l^3 / (3 ln 2r_p) [E.pp + pp.E - pp (p.E.p) - (p pdot + pdot p)],
+       pdot = (omega - Omega) x p, the rotation relative to the fluid (5.2)
+   (b) 4 pi eta0 l / ln 2r_p [v dr + dr v], v = (1 - pp/2)(U(r) - rdot),
+       dr = r - r_c (unwrapped; zero for one-segment fibers)
+   vector: xx yy zz xy xz yz, eta_sp = sigma_fg/(eta0 Gamma_fg), N1 = sigma_ff - sigma_gg
+------------------------------------------------------------------------- */
+
+void ComputeStressSlenderbody::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  if (atom->natoms > 0 && maxmol == 0) fiber_geometry();
+  if (multi_segment) fiber_centroids();
+
+  const FiberNumerics::AmbientFlow flow = integrator->current_flow();
+  const double eta0 = integrator->viscosity();
+  const int nlocal = atom->nlocal;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const imageint *image = atom->image;
+  const tagint *molecule = atom->molecule;
+  const int *mask = atom->mask;
+
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  double xu[3];
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const tagint m = molecule[i];
+    if (m <= 0 || m > maxmol) continue;    // not in the fiber table of init()
+    const double l = halflen[i], il = inv_log2rp[m];
+    const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
+    const Eigen::Vector3d Ep = flow.E * p;
+    const Eigen::Vector3d pdot = (Eigen::Map<const Eigen::Vector3d>(omega[i]) - flow.Omega).cross(p);
+    const Eigen::Matrix3d a = Ep * p.transpose() + p * Ep.transpose() -
+        p.dot(Ep) * p * p.transpose() - (p * pdot.transpose() + pdot * p.transpose());
+    S += (4.0 * MY_PI * eta0 * l * l * l / 3.0 * il) * a;
+    if (multi_segment) {
+      const Eigen::Map<const Eigen::Vector3d> xi(x[i]), vi(v[i]);
+      const Eigen::Vector3d du = flow.velocity(xi) - vi;
+      const Eigen::Vector3d vv = du - 0.5 * p.dot(du) * p;
+      domain->unmap(x[i], image[i], xu);
+      const Eigen::Vector3d dr(xu[0] - centroid[3 * m], xu[1] - centroid[3 * m + 1],
+                               xu[2] - centroid[3 * m + 2]);
+      S += (4.0 * MY_PI * eta0 * l * il) * (vv * dr.transpose() + dr * vv.transpose());
+    }
+  }
+  double local[6] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2)};
+  MPI_Allreduce(local, vector, 6, MPI_DOUBLE, MPI_SUM, world);
+  const double volume = domain->dimension == 3 ? domain->xprd * domain->yprd * domain->zprd
+                                                : domain->xprd * domain->yprd;
+  for (int k = 0; k < 6; k++) vector[k] /= volume;
+
+  auto component = [this](int a, int b) {
+    if (a == b) return vector[a];
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    return lo == 0 ? vector[hi == 1 ? 3 : 4] : vector[5];
+  };
+  const double rate = flow.Gamma(flow_dir, grad_dir);
+  vector[6] = rate != 0.0 ? component(flow_dir, grad_dir) / (eta0 * rate) : 0.0;
+  vector[7] = component(flow_dir, flow_dir) - component(grad_dir, grad_dir);
+}

@@ -1,0 +1,48 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+   compute stress/slenderbody: particle stress of the fibers from
+   slender-body theory, MODEL.md 5 (Eq. 11 with the rotation rate relative to
+   the fluid, periodic-safe form 5.4). Solvent stress not included.
+------------------------------------------------------------------------- */
+
+#ifdef COMPUTE_CLASS
+// clang-format off
+ComputeStyle(stress/slenderbody,ComputeStressSlenderbody);
+// clang-format on
+#else
+
+#ifndef LMP_COMPUTE_STRESS_SLENDERBODY_H
+#define LMP_COMPUTE_STRESS_SLENDERBODY_H
+
+#include "compute.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class ComputeStressSlenderbody : public Compute {
+ public:
+  ComputeStressSlenderbody(class LAMMPS *, int, char **);
+  void init() override;
+  void compute_vector() override;
+
+ private:
+  double rp_fixed;        // > 0: fiber aspect ratio given by the user
+  int flow_dir, grad_dir; // shear plane for eta_sp and N1 (default x flow, z gradient)
+  class FixFiberInertialess *integrator;
+
+  // per fiber (index = molecule ID), identical on all ranks; geometry is static
+  tagint maxmol;
+  std::vector<double> inv_log2rp;    // 1/ln(2 r_p) of each fiber
+  bool multi_segment;                // some fiber has > 1 segment: term (b) is needed
+  std::vector<double> centroid_local, centroid;
+  std::vector<int> count;
+
+  void fiber_geometry();
+  void fiber_centroids();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// Unit quaternions (w, x, y, z), body -> lab, body axis e3 = segment axis p.
+// MODEL.md 2.8 (kinematics) and 7.4 (exponential-map update). LAMMPS-free.
+#ifndef FIBER_QUATERNION_H
+#define FIBER_QUATERNION_H
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace FiberNumerics {
+
+// p = R(q) e3
+inline Eigen::Vector3d quat_axis(const double q[4])
+{
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {2.0 * (x * z + w * y), 2.0 * (y * z - w * x), w * w - x * x - y * y + z * z};
+}
+
+// q <- exp(dt/2 omega) (x) q, renormalised; omega in the lab frame.
+// exp(theta/2 n) = (cos(theta/2), sin(theta/2) n), theta = |omega| dt.
+inline void quat_advance(double q[4], const double omega[3], double dt)
+{
+  const double wx = omega[0] * dt, wy = omega[1] * dt, wz = omega[2] * dt;
+  const double theta = std::sqrt(wx * wx + wy * wy + wz * wz);
+  const double half = 0.5 * theta;
+  // sin(half)/theta, with its Taylor form near 0 (exact to round-off below 1e-4)
+  const double s = theta > 1.0e-4 ? std::sin(half) / theta : 0.5 - theta * theta / 48.0;
+  const double c = std::cos(half);
+  const double dw = c, dx = s * wx, dy = s * wy, dz = s * wz;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  double r[4] = {dw * w - dx * x - dy * y - dz * z, dw * x + dx * w + dy * z - dz * y,
+                 dw * y - dx * z + dy * w + dz * x, dw * z + dx * y - dy * x + dz * w};
+  const double inv = 1.0 / std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  for (int k = 0; k < 4; ++k) q[k] = r[k] * inv;
+}
+
+}    // namespace FiberNumerics
+
+#endif

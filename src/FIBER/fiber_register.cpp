@@ -1,0 +1,136 @@
+/* ----------------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+------------------------------------------------------------------------- */
+
+#include "fiber_register.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "command.h"
+#include "compute_stress_slenderbody.h"
+#include "create_box.h"
+#include "fix_fiber_inertialess.h"
+#include "force.h"
+#include "input.h"
+#include "lammps.h"
+#include "lammpsplugin.h"
+#include "modify.h"
+#include "read_data.h"
+#include "read_restart.h"
+#include "version.h"
+
+using namespace LAMMPS_NS;
+
+namespace {
+
+template <class T> AtomVec *avec_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
+}
+template <class T> Fix *fix_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new T(lmp, narg, arg);
+}
+template <class T> Compute *compute_creator(LAMMPS *lmp, int narg, char **arg)
+{
+  return new T(lmp, narg, arg);
+}
+template <class T> Command *command_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
+}
+
+// styles that live in the maps 'clear' recreates
+void register_maps(LAMMPS *lmp)
+{
+  (*lmp->atom->avec_map)["fiberseg"] = &avec_creator<AtomVecFiberSeg>;
+  (*lmp->modify->fix_map)["fiber/inertialess"] = &fix_creator<FixFiberInertialess>;
+  (*lmp->modify->compute_map)["stress/slenderbody"] = &compute_creator<ComputeStressSlenderbody>;
+}
+
+bool registered(LAMMPS *lmp)
+{
+  return lmp->atom->avec_map->count("fiberseg") > 0;
+}
+
+// fiber_register: put the FIBER styles (back) into the style maps
+class FiberRegisterCommand : public Command {
+ public:
+  FiberRegisterCommand(LAMMPS *lmp) : Command(lmp) {}
+  void command(int, char **) override { register_maps(lmp); }
+};
+
+// The commands that start a system, wrapped to re-register first: after a
+// 'clear' the maps are new and only hold LAMMPS's own styles.
+template <class Base> class Reregistering : public Command {
+ public:
+  Reregistering(LAMMPS *lmp) : Command(lmp) {}
+  void command(int narg, char **arg) override
+  {
+    if (!registered(lmp)) register_maps(lmp);
+    Base base(lmp);
+    base.command(narg, arg);
+  }
+};
+
+void register_commands(LAMMPS *lmp)
+{
+  auto &cmap = *lmp->input->command_map;
+  cmap["fiber_register"] = &command_creator<FiberRegisterCommand>;
+  cmap["read_restart"] = &command_creator<Reregistering<ReadRestart>>;
+  cmap["read_data"] = &command_creator<Reregistering<ReadData>>;
+  cmap["create_box"] = &command_creator<Reregistering<CreateBox>>;
+}
+
+}    // namespace
+
+void LAMMPS_NS::fiber_register_styles(LAMMPS *lmp)
+{
+  register_maps(lmp);
+  register_commands(lmp);
+}
+
+extern "C" int fiber_register_lammps(void *lmp)
+{
+  if (!lmp) return 1;
+  fiber_register_styles(static_cast<LAMMPS *>(lmp));
+  return 0;
+}
+
+/* ----------------------------------------------------------------------
+   plugin entry: fix and compute go through LAMMPS's plugin registry (so
+   'plugin list' shows them); atom styles cannot be plugins in any LAMMPS
+   version, so fiberseg and the commands are inserted directly
+------------------------------------------------------------------------- */
+
+extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
+{
+  auto *lmp = static_cast<LAMMPS *>(lmpptr);
+  auto reg = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  lammpsplugin_t plugin;
+  plugin.version = LAMMPS_VERSION;
+  plugin.author = "FIBER developers";
+  plugin.handle = handle;
+
+  plugin.style = "fix";
+  plugin.name = "fiber/inertialess";
+  plugin.info = "FIBER fix fiber/inertialess (overdamped fiber segments)";
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberInertialess>);
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "stress/slenderbody";
+  plugin.info = "FIBER compute stress/slenderbody (slender-body particle stress)";
+  plugin.creator.v2 =
+      reinterpret_cast<lammpsplugin_factory2 *>(&compute_creator<ComputeStressSlenderbody>);
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "command";
+  plugin.name = "fiber_register";
+  plugin.info = "FIBER command fiber_register (re-register the styles after clear)";
+  plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(&command_creator<FiberRegisterCommand>);
+  (*reg)(&plugin, lmp);
+
+  (*lmp->atom->avec_map)["fiberseg"] = &avec_creator<AtomVecFiberSeg>;
+  register_commands(lmp);
+}

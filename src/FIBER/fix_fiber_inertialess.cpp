@@ -1,0 +1,381 @@
+/* ----------------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+------------------------------------------------------------------------- */
+
+#include "fix_fiber_inertialess.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fiber_quaternion.h"
+#include "fiber_segment_velocity.h"
+#include "fmt/format.h"
+#include "memory.h"
+#include "update.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using FiberNumerics::AmbientFlow;
+using FiberNumerics::SegmentMobility;
+
+namespace {
+enum { RE_FACTOR = 0, RE_FIXED = 1 };
+constexpr int NHIST = 9;
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), re_mode(RE_FACTOR), re_value(0.7),
+    history(nullptr), history_valid(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
+{
+  const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
+                            "[scheme euler|ab2] [re_factor <f> | re <r_e>]";
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Fix fiber/inertialess keyword " + key + " needs a value" + usage);
+    const char *val = arg[iarg + 1];
+    if (key == "eta0") {
+      eta0 = utils::numeric(FLERR, val, false, lmp);
+      if (!(eta0 > 0.0))
+        error->all(FLERR, fmt::format("Fix fiber/inertialess eta0 = {} is not allowed; the "
+                                      "fluid viscosity must be > 0", val));
+    } else if (key == "scheme") {
+      if (strcmp(val, "euler") == 0) scheme = EULER;
+      else if (strcmp(val, "ab2") == 0) scheme = AB2;
+      else
+        error->all(FLERR, fmt::format("Fix fiber/inertialess scheme {} is unknown; allowed: "
+                                      "euler (1st order), ab2 (2nd order)", val));
+    } else if (key == "re_factor" || key == "re") {
+      re_mode = key == "re" ? RE_FIXED : RE_FACTOR;
+      re_value = utils::numeric(FLERR, val, false, lmp);
+      if (re_mode == RE_FACTOR && !(re_value > 0.0))
+        error->all(FLERR, fmt::format("Fix fiber/inertialess re_factor = {} is not allowed; "
+                                      "it must be > 0 (default 0.7)", val));
+      if (re_mode == RE_FIXED && !(re_value >= 1.0))
+        error->all(FLERR, fmt::format("Fix fiber/inertialess re = {} is not allowed; the "
+                                      "spheroid aspect ratio must be >= 1", val));
+    } else {
+      error->all(FLERR, "Fix fiber/inertialess keyword " + key + " is unknown" + usage);
+    }
+    iarg += 2;
+  }
+  if (eta0 < 0.0) error->all(FLERR, "Fix fiber/inertialess needs the keyword eta0" + usage);
+
+  time_integrate = 1;
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  local_max[0] = local_max[1] = global_max[0] = global_max[1] = 0.0;
+
+  if (scheme == AB2) {
+    restart_peratom = 1;
+    grow_arrays(atom->nmax);
+    atom->add_callback(Atom::GROW);
+    atom->add_callback(Atom::RESTART);
+    for (int i = 0; i < atom->nmax; i++)
+      for (int k = 0; k < NHIST; k++) history[i][k] = 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixFiberInertialess::~FixFiberInertialess()
+{
+  if (scheme == AB2) {
+    atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::RESTART);
+    memory->destroy(history);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixFiberInertialess::setmask()
+{
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::init()
+{
+  if (!AtomVecFiberSeg::halflen_of(atom))
+    error->all(FLERR, "Fix fiber/inertialess requires atom_style fiberseg");
+  dtv = update->dt;
+  // fix deform with remap x would move the segments affinely a second time;
+  // remap v keeps the velocities of remapped images consistent (MODEL.md 7.6)
+  if (domain->deform_flag && !domain->deform_vremap)
+    error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
+                      "deform with 'remap v' (not remap x or none)");
+  check_segments();
+}
+
+/* every segment must map to a prolate spheroid (r_e >= 1) */
+
+void FixFiberInertialess::check_segments()
+{
+  const double *radius = atom->radius, *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const int *mask = atom->mask;
+  int bad = -1;
+  for (int i = 0; i < atom->nlocal && bad < 0; i++)
+    if ((mask[i] & groupbit) && !(aspect_ratio_of(radius[i], halflen[i]) >= 1.0)) bad = i;
+  int anybad = bad >= 0, any;
+  MPI_Allreduce(&anybad, &any, 1, MPI_INT, MPI_MAX, world);
+  if (bad >= 0)
+    error->one(FLERR, fmt::format("Fix fiber/inertialess: atom {} (radius {}, half-length {}) "
+                                  "gives spheroid aspect ratio r_e = {} < 1; segments must be "
+                                  "prolate (raise half-length/radius or set re)",
+                                  atom->tag[bad], radius[bad], halflen[bad],
+                                  aspect_ratio_of(radius[bad], halflen[bad])));
+  if (any) MPI_Barrier(world);    // the rank with the bad atom aborts
+}
+
+double FixFiberInertialess::aspect_ratio_of(double radius, double halflen) const
+{
+  return re_mode == RE_FIXED ? re_value : re_value * halflen / radius;
+}
+
+/* ---------------------------------------------------------------------- */
+
+AmbientFlow FixFiberInertialess::current_flow() const
+{
+  const double h[6] = {domain->xprd, domain->yprd, domain->zprd,
+                       domain->yz,   domain->xz,   domain->xy};
+  return FiberNumerics::ambient_flow(h, domain->h_rate, domain->h_ratelo, domain->boxlo);
+}
+
+/* ---------------------------------------------------------------------- */
+
+const SegmentMobility &FixFiberInertialess::mobility(double radius, double halflen)
+{
+  if (radius != cache_radius || halflen != cache_halflen) {
+    cache_mob = FiberNumerics::segment_mobility(halflen, aspect_ratio_of(radius, halflen), eta0);
+    cache_radius = radius;
+    cache_halflen = halflen;
+  }
+  return cache_mob;
+}
+
+/* ----------------------------------------------------------------------
+   velocities from the force/torque balance of every segment (MODEL.md 2.4)
+   with the forces and torques other styles have put in f and torque
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::solve_velocities(bool shift_history)
+{
+  const AmbientFlow flow = current_flow();
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  double **omega = atom->omega, **torque = atom->torque;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const double *radius = atom->radius, *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  double vmax2 = 0.0, wmax2 = 0.0;
+  Eigen::Vector3d vi, wi;
+
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const Eigen::Map<const Eigen::Vector3d> xi(x[i]), Fi(f[i]), Ti(torque[i]);
+    const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
+    FiberNumerics::segment_velocity(flow, mobility(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
+    const Eigen::Vector3d u = vi - flow.velocity(xi);
+    if (shift_history && history) {
+      double *h = history[i];
+      // keep the previous relative velocity u = v - U(x) (at the previous
+      // position x - dx_prev) and rotation rate for AB2
+      const Eigen::Map<const Eigen::Vector3d> dxprev(h + 6);
+      const Eigen::Vector3d uold =
+          Eigen::Map<const Eigen::Vector3d>(v[i]) - flow.velocity(xi) + flow.Gamma * dxprev;
+      h[0] = uold[0];
+      h[1] = uold[1];
+      h[2] = uold[2];
+      h[3] = omega[i][0];
+      h[4] = omega[i][1];
+      h[5] = omega[i][2];
+    }
+    v[i][0] = vi[0];
+    v[i][1] = vi[1];
+    v[i][2] = vi[2];
+    omega[i][0] = wi[0];
+    omega[i][1] = wi[1];
+    omega[i][2] = wi[2];
+    vmax2 = std::max(vmax2, u.squaredNorm());
+    wmax2 = std::max(wmax2, wi.squaredNorm());
+  }
+  local_max[0] = std::sqrt(vmax2);
+  local_max[1] = std::sqrt(wmax2);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::setup(int /*vflag*/)
+{
+  dtv = update->dt;
+  // The velocities of the configuration at the start of the run. The AB2
+  // history stays what the last step of the previous run (or the restart
+  // file) left, so "run N; run N" equals "run 2N".
+  solve_velocities(false);
+}
+
+/* ----------------------------------------------------------------------
+   advance positions and orientations with the velocities of the last solve
+   euler: x += dt v, q <- exp(dt w/2) q
+   ab2:   Adams-Bashforth 2 on the Lie group (MODEL.md 7.4). The translational
+          AB2 velocity is written image-invariantly as
+          v + 1/2 Gamma dx_prev + 1/2 (u - u_prev), u = v - U(x), which equals
+          3/2 v_n - 1/2 v_(n-1) for linear U and stays right when a segment
+          was remapped across a sheared boundary between the two solves.
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::initial_integrate(int /*vflag*/)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+
+  if (!history || !history_valid) {
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
+      FiberNumerics::quat_advance(quat[i], omega[i], dtv);
+      if (history)
+        for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
+    }
+    history_valid = history != nullptr;
+    return;
+  }
+
+  const AmbientFlow flow = current_flow();
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double *h = history[i];
+    Eigen::Map<Eigen::Vector3d> xi(x[i]);
+    const Eigen::Map<const Eigen::Vector3d> vi(v[i]), uprev(h), dxprev(h + 6);
+    const Eigen::Vector3d u = vi - flow.velocity(xi);
+    const Eigen::Vector3d vbar = vi + 0.5 * (flow.Gamma * dxprev) + 0.5 * (u - uprev);
+    const double wbar[3] = {1.5 * omega[i][0] - 0.5 * h[3], 1.5 * omega[i][1] - 0.5 * h[4],
+                            1.5 * omega[i][2] - 0.5 * h[5]};
+    xi += dtv * vbar;
+    FiberNumerics::quat_advance(quat[i], wbar, dtv);
+    for (int k = 0; k < 3; k++) h[6 + k] = dtv * vbar[k];
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::final_integrate()
+{
+  solve_velocities(true);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::reset_dt()
+{
+  dtv = update->dt;
+}
+
+/* ----------------------------------------------------------------------
+   1 max |v - U(x)|, 2 the same times dt (displacement relative to the flow
+   per step), 3 max |omega|, 4 max |omega| dt (rotation per step, rad)
+------------------------------------------------------------------------- */
+
+double FixFiberInertialess::compute_vector(int n)
+{
+  if (max_stamp != update->ntimestep) {
+    MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
+    max_stamp = update->ntimestep;
+  }
+  switch (n) {
+    case 0: return global_max[0];
+    case 1: return global_max[0] * dtv;
+    case 2: return global_max[1];
+    default: return global_max[1] * dtv;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    double list[2] = {static_cast<double>(scheme), static_cast<double>(history_valid)};
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
+  }
+}
+
+void FixFiberInertialess::restart(char *buf)
+{
+  const double *list = reinterpret_cast<double *>(buf);
+  // history is only meaningful if the restart was written with AB2 as well
+  history_valid = (history && static_cast<int>(list[0]) == AB2) ? static_cast<int>(list[1]) : 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::grow_arrays(int nmax)
+{
+  memory->grow(history, nmax, NHIST, "fiber/inertialess:history");
+}
+
+void FixFiberInertialess::copy_arrays(int i, int j, int /*delflag*/)
+{
+  for (int k = 0; k < NHIST; k++) history[j][k] = history[i][k];
+}
+
+int FixFiberInertialess::pack_exchange(int i, double *buf)
+{
+  for (int k = 0; k < NHIST; k++) buf[k] = history[i][k];
+  return NHIST;
+}
+
+int FixFiberInertialess::unpack_exchange(int nlocal, double *buf)
+{
+  for (int k = 0; k < NHIST; k++) history[nlocal][k] = buf[k];
+  return NHIST;
+}
+
+int FixFiberInertialess::pack_restart(int i, double *buf)
+{
+  buf[0] = NHIST + 1;    // LAMMPS convention: first value is the count
+  for (int k = 0; k < NHIST; k++) buf[k + 1] = history[i][k];
+  return NHIST + 1;
+}
+
+void FixFiberInertialess::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  m++;
+  for (int k = 0; k < NHIST; k++) history[nlocal][k] = extra[nlocal][m++];
+}
+
+int FixFiberInertialess::size_restart(int /*nlocal*/)
+{
+  return NHIST + 1;
+}
+
+int FixFiberInertialess::maxsize_restart()
+{
+  return NHIST + 1;
+}
+
+double FixFiberInertialess::memory_usage()
+{
+  return history ? static_cast<double>(atom->nmax) * NHIST * sizeof(double) : 0.0;
+}

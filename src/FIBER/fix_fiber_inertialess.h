@@ -1,0 +1,81 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+   fix fiber/inertialess: overdamped (inertialess) motion of fiber segments
+   in the ambient linear flow of the (deforming) box. MODEL.md 2-3, 7.4, 7.6.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(fiber/inertialess,FixFiberInertialess);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_FIBER_INERTIALESS_H
+#define LMP_FIX_FIBER_INERTIALESS_H
+
+#include "fix.h"
+#include "fiber_flow.h"
+#include "fiber_resistance.h"
+
+namespace LAMMPS_NS {
+
+class FixFiberInertialess : public Fix {
+ public:
+  enum Scheme { EULER = 0, AB2 = 1 };
+
+  FixFiberInertialess(class LAMMPS *, int, char **);
+  ~FixFiberInertialess() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void final_integrate() override;
+  void reset_dt() override;
+  double compute_vector(int) override;
+
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+  // for compute stress/slenderbody and the other FIBER styles
+  double viscosity() const { return eta0; }
+  FiberNumerics::AmbientFlow current_flow() const;
+  double aspect_ratio_of(double radius, double halflen) const;
+
+ private:
+  double eta0;        // fluid viscosity
+  int scheme;         // EULER or AB2
+  int re_mode;        // RE_FACTOR: r_e = re_value l/b; RE_FIXED: r_e = re_value
+  double re_value;
+  double dtv;
+
+  // AB2 history per atom (allocated only for scheme ab2, MODEL.md 7.4):
+  // 0-2 relative velocity u = v - U(x) of the previous solve, 3-5 omega of the
+  // previous solve, 6-8 displacement of the previous step
+  double **history;
+  int history_valid;    // 1 once a full step has been taken
+
+  double local_max[2], global_max[2];    // max |v - U|, max |omega|
+  bigint max_stamp;
+
+  // one-entry cache: segments of one geometry share their mobility
+  double cache_radius, cache_halflen;
+  FiberNumerics::SegmentMobility cache_mob;
+
+  const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
+  void solve_velocities(bool shift_history);
+  void check_segments();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
