@@ -1,1 +1,16 @@
+# SPDX-License-Identifier: GPL-2.0-only
+find_package(GTest REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(FIBER_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's lammps module")
 
+add_executable(test_numerics unit/test_resistance.cpp unit/test_kinematics.cpp)
+target_link_libraries(test_numerics PRIVATE fiber_numerics GTest::gtest_main)
+add_test(NAME numerics COMMAND test_numerics)
+
+add_executable(test_lammps lammps/test_main.cpp lammps/test_inertialess.cpp)
+target_link_libraries(test_lammps PRIVATE fiber GTest::gtest)
+set_target_properties(test_lammps PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+add_test(NAME lammps_physics COMMAND test_lammps)
+set_tests_properties(lammps_physics PROPERTIES
+  ENVIRONMENT "FIBER_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=1" TIMEOUT 900)

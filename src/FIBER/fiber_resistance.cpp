@@ -33,12 +33,14 @@ ReducedDenominators series_denominators(double e2)
   return d;
 }
 
-ReducedDenominators closed_denominators(double e)
+// q = 1 - e^2 = 1/r^2 is passed exactly: recomputing it from e^2 would lose
+// all digits of (1 - e^2) for slender bodies (r = 1e6: 1 - e^2 = 1e-12)
+ReducedDenominators closed_denominators(double e, double q, double r)
 {
-  const double e2 = e * e, e3 = e2 * e;
-  const double L = std::log1p(e) - std::log1p(-e);    // stable as e -> 1 (3.1)
+  const double e2 = 1.0 - q, e3 = e2 * e;
+  const double L = 2.0 * (std::log1p(e) + std::log(r));    // ln((1+e)/(1-e)) = ln((1+e)^2 r^2)
   return {(-2.0 * e + (1.0 + e2) * L) / (2.0 * e3), (2.0 * e + (3.0 * e2 - 1.0) * L) / (2.0 * e3),
-          (2.0 * e - (1.0 - e2) * L) / (2.0 * e3)};
+          (2.0 * e - q * L) / (2.0 * e3)};
 }
 
 }    // namespace
@@ -47,14 +49,15 @@ SpheroidResistance spheroid_resistance(double r)
 {
   if (!(r >= 1.0) || !std::isfinite(r))
     throw std::domain_error("spheroid aspect ratio must be finite and >= 1");
-  const double e2 = 1.0 - 1.0 / (r * r);
+  const double q = 1.0 / (r * r), e2 = 1.0 - q;
   // below e = 0.1 the series converges to round-off in < 20 terms and the
   // closed forms would lose ~2 digits to cancellation
-  const ReducedDenominators d = e2 < 0.01 ? series_denominators(e2) : closed_denominators(std::sqrt(e2));
+  const ReducedDenominators d =
+      e2 < 0.01 ? series_denominators(e2) : closed_denominators(std::sqrt(e2), q, r);
   SpheroidResistance s;
   s.XA = (4.0 / 3.0) / d.d1;
   s.YA = (8.0 / 3.0) / d.d2;
-  s.XC = (2.0 / 3.0) * (1.0 - e2) / d.d3;
+  s.XC = (2.0 / 3.0) * q / d.d3;
   s.YC = (2.0 / 3.0) * (2.0 - e2) / d.d1;
   s.YH = (2.0 / 3.0) * e2 / d.d1;    // -> 0 for a sphere: no strain torque
   return s;

@@ -13,6 +13,7 @@
 #include "fiber_segment_velocity.h"
 #include "fmt/format.h"
 #include "memory.h"
+#include "modify.h"
 #include "update.h"
 
 #include <cmath>
@@ -33,7 +34,7 @@ constexpr int NHIST = 9;
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), re_mode(RE_FACTOR), re_value(0.7),
-    history(nullptr), history_valid(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
+    history(nullptr), history_valid(0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
 {
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2] [re_factor <f> | re <r_e>]";
@@ -119,6 +120,21 @@ void FixFiberInertialess::init()
     error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
+
+  // Fixes run their setup in the order they were defined: a force fix defined
+  // after this one adds its setup force only after our setup solve. The first
+  // step then solves again before it moves anything.
+  const int me = modify->find_fix(id);
+  resolve_first = 0;
+  for (int j = me + 1; j < modify->nfix; j++)
+    if (modify->fmask[j] & POST_FORCE) {
+      resolve_first = 1;
+      if (comm->me == 0)
+        error->warning(FLERR, fmt::format("Fix {} (fix fiber/inertialess) is defined before force "
+                                          "fix {}: velocities reported at setup miss its force "
+                                          "(the dynamics do not)", id, modify->fix[j]->id));
+      break;
+    }
 }
 
 /* every segment must map to a prolate spheroid (r_e >= 1) */
@@ -244,6 +260,11 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   double **quat = AtomVecFiberSeg::quat_of(atom);
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
+
+  if (resolve_first) {
+    solve_velocities(false);
+    resolve_first = 0;
+  }
 
   if (!history || !history_valid) {
     for (int i = 0; i < nlocal; i++) {

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// A LAMMPS instance with the FIBER styles, driven in-process by the tests.
+#ifndef FIBER_TEST_LAMMPS_FIXTURE_H
+#define FIBER_TEST_LAMMPS_FIXTURE_H
+
+#include "atom.h"
+#include "compute.h"
+#include "fiber_register.h"
+#include "fix.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace FiberTest {
+
+class Lammps {
+ public:
+  Lammps()
+  {
+    const char *args[] = {"fibertest", "-log", "none", "-screen", "none", "-nocite"};
+    lmp = new LAMMPS_NS::LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
+    LAMMPS_NS::fiber_register_styles(lmp);
+  }
+  ~Lammps() { delete lmp; }
+  Lammps(const Lammps &) = delete;
+  Lammps &operator=(const Lammps &) = delete;
+
+  void cmd(const std::string &line) { lmp->input->one(line); }
+  void cmds(const std::string &block)
+  {
+    std::istringstream in(block);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find_first_not_of(" \t") != std::string::npos) cmd(line);
+  }
+  LAMMPS_NS::Fix *fix(const std::string &id)
+  {
+    const int i = lmp->modify->find_fix(id);
+    return i < 0 ? nullptr : lmp->modify->fix[i];
+  }
+  LAMMPS_NS::Compute *compute(const std::string &id)
+  {
+    const int i = lmp->modify->find_compute(id);
+    return i < 0 ? nullptr : lmp->modify->compute[i];
+  }
+  // index of the local atom with this ID (-1 if not owned here)
+  int local(int tag) const
+  {
+    for (int i = 0; i < lmp->atom->nlocal; i++)
+      if (lmp->atom->tag[i] == tag) return i;
+    return -1;
+  }
+
+  LAMMPS_NS::LAMMPS *lmp;
+};
+
+// one segment per line: id fiber type radius halflen qw qx qy qz x y z
+inline void write_data(const std::string &path, double box, const std::vector<std::vector<double>> &atoms)
+{
+  std::ofstream out(path);
+  out << "FIBER test data\n\n" << atoms.size() << " atoms\n1 atom types\n\n";
+  out << "0 " << box << " xlo xhi\n0 " << box << " ylo yhi\n0 " << box << " zlo zhi\n0 0 0 xy xz yz\n\n";
+  out << "Atoms # fiberseg\n\n";
+  out.precision(17);
+  for (size_t k = 0; k < atoms.size(); k++) {
+    out << k + 1;
+    for (double v : atoms[k]) out << ' ' << v;
+    out << '\n';
+  }
+}
+
+// quaternion rotating e3 onto the unit vector p
+inline std::vector<double> quat_from_axis(double px, double py, double pz)
+{
+  const double n = std::sqrt(px * px + py * py + pz * pz);
+  px /= n, py /= n, pz /= n;
+  // rotation axis e3 x p, angle acos(pz): q = (cos(a/2), sin(a/2) axis)
+  const double c = std::sqrt(0.5 * (1.0 + pz));
+  if (c < 1e-12) return {0.0, 1.0, 0.0, 0.0};
+  return {c, -py / (2.0 * c), px / (2.0 * c), 0.0};
+}
+
+}    // namespace FiberTest
+
+#endif
