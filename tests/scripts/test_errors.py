@@ -1,0 +1,104 @@
+# SPDX-License-Identifier: GPL-2.0-only
+"""Every bad argument of every FIBER style gives a LAMMPS ERROR that says what
+was wrong (lmp_fiber run as a subprocess: LAMMPS exits on error). Also the
+three ways to get the styles: start-up registration, 'plugin load', and
+re-registration after 'clear'."""
+import os
+import tempfile
+
+from fibertest import BUILD, Results, run_lmp
+
+DATA = """FIBER error test
+
+{n} atoms
+1 atom types
+
+0 10 xlo xhi
+0 10 ylo yhi
+0 10 zlo zhi
+0 0 0 xy xz yz
+
+Atoms # fiberseg
+
+{atoms}
+"""
+GOOD_ATOM = "1 1 1 0.05 1.0 1 0 0 0 5 5 5"
+
+HEAD = "units lj\natom_style fiberseg\nread_data {data}\n"
+FIX = "fix move all fiber/inertialess eta0 1.0\n"
+
+# (name, data-file atom lines or None for the good one, script body, expected text)
+CASES = [
+    ("radius <= 0", "1 1 1 0.0 1.0 1 0 0 0 5 5 5", "", "Atom 1 in the Atoms section has radius 0"),
+    ("half-length < 0", "1 1 1 0.05 -2 1 0 0 0 5 5 5", "", "has half-length -2"),
+    ("zero quaternion", "1 1 1 0.05 1.0 0 0 0 0 5 5 5", "", "has quaternion (0 0 0 0)"),
+    ("too few columns", "1 1 1 0.05 1.0 1 0 0 5 5 5", "", "Incorrect atom format in data file"),
+    ("too many columns", "1 1 1 0.05 1.0 1 0 0 0 5 5 5 7 8", "", "Incorrect atom format"),
+    ("missing eta0", None, "fix move all fiber/inertialess scheme ab2\n", "needs the keyword eta0"),
+    ("negative eta0", None, "fix move all fiber/inertialess eta0 -1\n", "eta0 = -1 is not allowed"),
+    ("non-numeric eta0", None, "fix move all fiber/inertialess eta0 abc\n", "Expected floating point parameter"),
+    ("unknown scheme", None, "fix move all fiber/inertialess eta0 1 scheme rk9\n",
+     "scheme rk9 is unknown; allowed: euler"),
+    ("re_factor 0", None, "fix move all fiber/inertialess eta0 1 re_factor 0\n", "re_factor = 0 is not allowed"),
+    ("re below 1", None, "fix move all fiber/inertialess eta0 1 re 0.5\n", "re = 0.5 is not allowed"),
+    ("unknown fix keyword", None, "fix move all fiber/inertialess eta0 1 foo 2\n", "keyword foo is unknown"),
+    ("keyword without value", None, "fix move all fiber/inertialess eta0\n", "keyword eta0 needs a value"),
+    ("oblate segment", "1 1 1 0.9 1.0 1 0 0 0 5 5 5", FIX + "run 1\n", "gives spheroid aspect ratio r_e = 0.77"),
+    ("deform remap x", None, "fix d all deform 1 xz erate 1 remap x\n" + FIX + "run 1\n", "use fix deform with 'remap v'"),
+    ("compute without integrator", None, "compute s all stress/slenderbody\nthermo_style custom c_s[1]\nrun 0\n",
+     "needs fix fiber/inertialess"),
+    ("compute rp", None, FIX + "compute s all stress/slenderbody rp 0.3\n", "rp = 0.3 is not allowed"),
+    ("compute shear", None, FIX + "compute s all stress/slenderbody shear xx\n", "shear xx is not allowed"),
+    ("compute keyword", None, FIX + "compute s all stress/slenderbody bar 1\n", "keyword bar is unknown"),
+]
+
+WRONG_STYLE = [
+    ("fix on atom_style atomic", "fix move all fiber/inertialess eta0 1\nrun 0\n", "requires atom_style fiberseg"),
+    ("compute on atom_style atomic", "compute s all stress/slenderbody\nthermo_style custom c_s[1]\nrun 0\n",
+     "requires atom_style fiberseg"),
+]
+
+
+def write_data(d, atoms):
+    path = os.path.join(d, "data.test")
+    with open(path, "w") as f:
+        f.write(DATA.format(n=len(atoms.splitlines()), atoms=atoms))
+    return path
+
+
+def expect_error(res, name, script, expected, d, env=None):
+    rc, log = run_lmp(script, d, env=env, timeout=60)
+    ok = rc is not None and rc != 0 and "ERROR" in log and expected in log
+    res.check(ok, "error: " + name, "rc=%s, wanted %r in:\n%s" % (rc, expected, log[-800:]))
+
+
+def main():
+    res = Results()
+    d = tempfile.mkdtemp(prefix="fiber_err_")
+    for name, atoms, body, expected in CASES:
+        data = write_data(d, atoms or GOOD_ATOM)
+        expect_error(res, name, HEAD.format(data=data) + body, expected, d)
+    with open(os.path.join(d, "data.atomic"), "w") as f:
+        f.write("atomic\n\n1 atoms\n1 atom types\n\n0 10 xlo xhi\n0 10 ylo yhi\n0 10 zlo zhi\n\n"
+                "Masses\n\n1 1\n\nAtoms # atomic\n\n1 1 5 5 5\n")
+    for name, body, expected in WRONG_STYLE:
+        expect_error(res, name, "units lj\natom_style atomic\nread_data data.atomic\n" + body, expected, d)
+
+    # ways to get the styles
+    data = write_data(d, GOOD_ATOM)
+    run = HEAD.format(data=data) + FIX + "run 10\n"
+    noauto = {"FIBER_NO_AUTOREGISTER": "1"}
+    expect_error(res, "no styles without registration", run, "Unrecognized atom style 'fiberseg'", d, env=noauto)
+    lib = os.path.abspath(os.path.join(BUILD, "libfiber.so"))
+    rc, log = run_lmp("plugin load %s\nplugin list\n" % lib + run, d, env=noauto)
+    res.check(rc == 0 and "fix style plugin fiber/inertialess" in log and "Loop time" in log,
+              "plugin load libfiber.so in lmp_fiber", log[-1500:])
+    rc, log = run_lmp(run + "write_restart r.restart\nclear\nread_restart r.restart\n" + FIX + "run 10\n", d)
+    res.check(rc == 0 and log.count("Loop time") == 2, "clear + read_restart re-registers", log[-1500:])
+    rc, log = run_lmp(run + "clear\nfiber_register\n" + run, d)
+    res.check(rc == 0 and log.count("Loop time") == 2, "clear + fiber_register + atom_style", log[-1500:])
+    res.finish()
+
+
+if __name__ == "__main__":
+    main()
