@@ -28,7 +28,7 @@ __all__ = [
     "jeffery_period_theory", "jeffery_orbit", "orbit_constant", "zero_crossings",
     "period_from_crossings", "eta_sp_slender_body", "n1_slender_body",
     "slender_body_prefactor", "cox_equivalent_aspect_ratio", "chain_effective_aspect_ratio",
-    "load_columns", "nL3",
+    "load_columns", "load_dump", "nL3",
 ]
 
 
@@ -180,6 +180,31 @@ def load_columns(path):
         raise ValueError(f"{path} contains no numeric rows")
     n = min(len(r) for r in rows)
     return np.array([r[:n] for r in rows])
+
+
+def load_dump(path):
+    """Read a LAMMPS 'dump custom' text file whose frames all hold the same atoms
+    (e.g. 'dump_modify sort id'). Returns (steps, data, columns): steps (nframes,),
+    data (nframes, natoms, ncols) and the column names of 'ITEM: ATOMS'."""
+    steps, rows, columns, natoms = [], [], None, None
+    with open(path) as fh:
+        it = iter(fh)
+        for line in it:
+            if line.startswith("ITEM: TIMESTEP"):
+                steps.append(int(next(it)))
+            elif line.startswith("ITEM: NUMBER OF ATOMS"):
+                n = int(next(it))
+                if natoms is not None and n != natoms:
+                    raise ValueError(f"{path}: frame {len(steps)} has {n} atoms, not {natoms}")
+                natoms = n
+            elif line.startswith("ITEM: ATOMS"):
+                columns = line.split()[2:]
+                for _ in range(natoms):
+                    rows.append(next(it).split())
+    if not steps:
+        raise ValueError(f"{path} contains no dump frames")
+    data = np.array(rows, dtype=float).reshape(len(steps), natoms, len(columns))
+    return np.array(steps), data, columns
 
 
 # ---------------------------------------------------------------------------
