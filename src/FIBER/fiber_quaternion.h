@@ -22,10 +22,18 @@ inline void quat_advance(double q[4], const double omega[3], double dt)
 {
   const double wx = omega[0] * dt, wy = omega[1] * dt, wz = omega[2] * dt;
   const double theta = std::sqrt(wx * wx + wy * wy + wz * wz);
-  const double half = 0.5 * theta;
-  // sin(half)/theta, with its Taylor form near 0 (exact to round-off below 1e-4)
-  const double s = theta > 1.0e-4 ? std::sin(half) / theta : 0.5 - theta * theta / 48.0;
-  const double c = std::cos(half);
+  const double half = 0.5 * theta, h2 = half * half;
+  // s = sin(half)/theta and c = cos(half). A step rotates by |omega| dt << 1,
+  // where the Taylor series to h^8 is exact to round-off (truncation
+  // < h^10/4e7 < 1e-19 for half < 0.05) and avoids two transcendental calls
+  double s, c;
+  if (half < 0.05) {
+    s = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
+    c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
+  } else {
+    s = std::sin(half) / theta;
+    c = std::cos(half);
+  }
   const double dw = c, dx = s * wx, dy = s * wy, dz = s * wz;
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   double r[4] = {dw * w - dx * x - dy * y - dz * z, dw * x + dx * w + dy * z - dz * y,

@@ -34,7 +34,7 @@ constexpr int NHIST = 9;
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), re_mode(RE_FACTOR), re_value(0.7),
-    history(nullptr), history_valid(0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
+    history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
 {
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2] [re_factor <f> | re <r_e>]";
@@ -242,6 +242,8 @@ void FixFiberInertialess::setup(int /*vflag*/)
   // history stays what the last step of the previous run (or the restart
   // file) left, so "run N; run N" equals "run 2N".
   solve_velocities(false);
+  // AB2 weights assume equal steps: after a change of timestep start again
+  if (history_valid && history_dt != dtv) history_valid = 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -275,6 +277,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
         for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
     }
     history_valid = history != nullptr;
+    history_dt = dtv;
     return;
   }
 
@@ -306,6 +309,7 @@ void FixFiberInertialess::final_integrate()
 void FixFiberInertialess::reset_dt()
 {
   dtv = update->dt;
+  if (history_dt != dtv) history_valid = 0;    // AB2 needs equal steps
 }
 
 /* ----------------------------------------------------------------------
@@ -332,10 +336,10 @@ double FixFiberInertialess::compute_vector(int n)
 void FixFiberInertialess::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    double list[2] = {static_cast<double>(scheme), static_cast<double>(history_valid)};
+    double list[3] = {static_cast<double>(scheme), static_cast<double>(history_valid), history_dt};
     int size = sizeof(list);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
+    fwrite(list, sizeof(double), 3, fp);
   }
 }
 
@@ -344,6 +348,7 @@ void FixFiberInertialess::restart(char *buf)
   const double *list = reinterpret_cast<double *>(buf);
   // history is only meaningful if the restart was written with AB2 as well
   history_valid = (history && static_cast<int>(list[0]) == AB2) ? static_cast<int>(list[1]) : 0;
+  history_dt = list[2];
 }
 
 /* ---------------------------------------------------------------------- */

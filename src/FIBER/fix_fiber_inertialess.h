@@ -62,6 +62,7 @@ class FixFiberInertialess : public Fix {
   // previous solve, 6-8 displacement of the previous step
   double **history;
   int history_valid;    // 1 once a full step has been taken
+  double history_dt;    // the time step the history was taken with
   int resolve_first;    // a force fix after this one: its setup force came late
 
   double local_max[2], global_max[2];    // max |v - U|, max |omega|

@@ -47,14 +47,17 @@ TEST(Quaternion, AxisFollowsOmegaCrossP)
   EXPECT_TRUE(dp.isApprox(Eigen::Vector3d(w[0], w[1], w[2]).cross(p0), 1e-5));
 }
 
-TEST(Quaternion, SmallAngleBranchIsContinuous)
+TEST(Quaternion, SeriesBranchMatchesTrigonometry)
 {
-  double a[4] = {1, 0, 0, 0}, b[4] = {1, 0, 0, 0};
-  const double wa[3] = {0.999999e-4, 0, 0}, wb[3] = {1.000001e-4, 0, 0};
-  quat_advance(a, wa, 1.0);
-  quat_advance(b, wb, 1.0);
-  EXPECT_NEAR(a[1], std::sin(0.5 * 0.999999e-4), 1e-17);
-  EXPECT_NEAR(b[1], std::sin(0.5 * 1.000001e-4), 1e-17);
+  // below half-angle 0.05 the update uses Taylor series; compare both sides
+  // of the switch and deep inside it with the trigonometric values
+  for (double theta : {1e-9, 1e-4, 0.02, 0.0999999, 0.1000001, 0.5}) {
+    double q[4] = {1, 0, 0, 0};
+    const double w[3] = {theta, 0, 0};
+    quat_advance(q, w, 1.0);
+    EXPECT_NEAR(q[0], std::cos(0.5 * theta), 4.5e-16) << theta;    // 2 ulp: normalisation
+    EXPECT_NEAR(q[1], std::sin(0.5 * theta), 4.5e-16) << theta;
+  }
 }
 
 TEST(Flow, SimpleShearFromXzTilt)
