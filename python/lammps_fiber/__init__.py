@@ -18,6 +18,8 @@ libfiber.so is looked up in this order (see ``library_path()``):
   1. the environment variable FIBER_LIBRARY (path of the .so),
   2. $FIBER_BUILD_DIR/libfiber.so,
   3. <repository>/build/libfiber.so, relative to this package's file.
+A variable that is set but points at nothing is an error, not a reason to try
+the next place.
 
 Sub-modules: ``lammps_fiber.build`` (data-file builders, also a command-line
 tool), ``lammps_fiber.analysis`` (theory and post-processing; numpy only).
@@ -45,10 +47,10 @@ def _repo_root():
 
 
 def library_path():
-    """Absolute path of libfiber.so (FIBER_LIBRARY, else $FIBER_BUILD_DIR/libfiber.so,
-    else <repo>/build/libfiber.so). Raises FiberLibraryError naming every place
-    tried when none exists."""
-    tried = []
+    """Absolute path of libfiber.so: FIBER_LIBRARY, else $FIBER_BUILD_DIR/libfiber.so,
+    else <repo>/build/libfiber.so. An environment variable that is set must be
+    right (no silent fall-back to another build); FiberLibraryError says what
+    was looked for and how to fix it."""
     env = os.environ.get("FIBER_LIBRARY")
     if env:
         path = os.path.abspath(os.path.expanduser(env))
@@ -64,13 +66,16 @@ def library_path():
         path = os.path.abspath(os.path.join(os.path.expanduser(bdir), _LIBNAME))
         if os.path.isfile(path):
             return path
-        tried.append(f"$FIBER_BUILD_DIR/{_LIBNAME} = {path}")
+        raise FiberLibraryError(
+            f"FIBER_BUILD_DIR={bdir!r} holds no {_LIBNAME} ({path} is not a file). Build "
+            f"there ('cmake --build {bdir}'), point FIBER_BUILD_DIR at the build directory, "
+            f"or set FIBER_LIBRARY to the path of {_LIBNAME}.")
     path = os.path.join(_repo_root(), "build", _LIBNAME)
     if os.path.isfile(path):
         return path
-    tried.append(path)
     raise FiberLibraryError(
-        f"{_LIBNAME} not found (tried: {'; '.join(tried)}). Build it with "
+        f"{_LIBNAME} not found: {path} does not exist and neither FIBER_LIBRARY nor "
+        f"FIBER_BUILD_DIR is set. Build it with "
         f"'cmake -S {_repo_root()} -B {os.path.join(_repo_root(), 'build')} && "
         f"cmake --build {os.path.join(_repo_root(), 'build')}', or set FIBER_LIBRARY "
         f"to the path of {_LIBNAME}.")

@@ -85,10 +85,12 @@ def quat_from_axis(p):
     p = _unit(p, "axis")
     if p.size != 3:
         raise BuildError(f"axis {p.tolist()} must have 3 components")
-    # q ~ (1 + e3.p, e3 x p) = (1 + pz, -py, px, 0), stable except near p = -e3
-    w = 1.0 + p[2]
-    if w < 1.0e-12:
-        return np.array([0.0, 1.0, 0.0, 0.0])    # half turn about x: e3 -> -e3
+    # q ~ (1 + e3.p, e3 x p) = (1 + pz, -py, px, 0). For pz < 0, 1 + pz is
+    # computed as (px^2 + py^2)/(1 - pz) (|p| = 1), without cancellation.
+    s2 = p[0] * p[0] + p[1] * p[1]
+    w = 1.0 + p[2] if p[2] >= 0.0 else s2 / (1.0 - p[2])
+    if w == 0.0 and s2 == 0.0:
+        return np.array([0.0, 1.0, 0.0, 0.0])    # p = -e3: half turn about x
     q = np.array([w, -p[1], p[0], 0.0])
     return q / np.linalg.norm(q)
 
