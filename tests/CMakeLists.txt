@@ -22,3 +22,8 @@ foreach(t errors mpi)
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 endforeach()
 set_tests_properties(mpi PROPERTIES LABELS mpi)
+
+# the Python module (lammps_fiber) under Debian's interpreter
+add_test(NAME python COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+set_tests_properties(python PROPERTIES TIMEOUT 600
+  ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")

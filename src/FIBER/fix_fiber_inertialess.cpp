@@ -231,6 +231,7 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
   }
   local_max[0] = std::sqrt(vmax2);
   local_max[1] = std::sqrt(wmax2);
+  max_stamp = -1;    // new maxima: reduce again when output asks
 }
 
 /* ---------------------------------------------------------------------- */
