@@ -205,14 +205,14 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
     const Eigen::Map<const Eigen::Vector3d> xi(x[i]), Fi(f[i]), Ti(torque[i]);
     const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
     FiberNumerics::segment_velocity(flow, mobility(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
-    const Eigen::Vector3d u = vi - flow.velocity(xi);
+    const Eigen::Vector3d Ux = flow.velocity(xi), u = vi - Ux;
     if (shift_history && history) {
       double *h = history[i];
       // keep the previous relative velocity u = v - U(x) (at the previous
       // position x - dx_prev) and rotation rate for AB2
       const Eigen::Map<const Eigen::Vector3d> dxprev(h + 6);
       const Eigen::Vector3d uold =
-          Eigen::Map<const Eigen::Vector3d>(v[i]) - flow.velocity(xi) + flow.Gamma * dxprev;
+          Eigen::Map<const Eigen::Vector3d>(v[i]) - Ux + flow.Gamma * dxprev;
       h[0] = uold[0];
       h[1] = uold[1];
       h[2] = uold[2];
