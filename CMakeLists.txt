@@ -22,7 +22,8 @@ include(LammpsSource)   # sets LAMMPS_SOURCE_DIR (matching Debian source, src/)
 # ---- LAMMPS-free numerics ------------------------------------------------
 add_library(fiber_numerics STATIC
   src/FIBER/fiber_resistance.cpp
-  src/FIBER/fiber_flow.cpp)
+  src/FIBER/fiber_flow.cpp
+  src/FIBER/fiber_chain.cpp)
 target_include_directories(fiber_numerics PUBLIC src/FIBER)
 target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 
