@@ -31,6 +31,7 @@ target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 add_library(fiber SHARED
   src/FIBER/atom_vec_fiberseg.cpp
   src/FIBER/fix_fiber_inertialess.cpp
+  src/FIBER/fix_fiber_joint.cpp
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/fiber_register.cpp)
 # the matching source tree first: it has the headers Debian does not install

@@ -20,7 +20,8 @@ constexpr double MY_PI = 3.14159265358979323846;
 
 /* ---------------------------------------------------------------------- */
 
-AtomVecFiberSeg::AtomVecFiberSeg(LAMMPS *lmp) : AtomVec(lmp), halflen(nullptr), quat(nullptr)
+AtomVecFiberSeg::AtomVecFiberSeg(LAMMPS *lmp) :
+    AtomVec(lmp), halflen(nullptr), quat(nullptr), rest(nullptr), prev(nullptr), next(nullptr)
 {
   molecular = Atom::MOLECULAR;
   bonds_allow = 1;           // joints are bonds (DESIGN.md 4)
@@ -32,24 +33,36 @@ AtomVecFiberSeg::AtomVecFiberSeg(LAMMPS *lmp) : AtomVec(lmp), halflen(nullptr), 
   // clear + restart): re-point an existing entry instead of adding a second
   add_or_repoint(HALFLEN, &halflen, Atom::DOUBLE, 0);
   add_or_repoint(QUAT, &quat, Atom::DOUBLE, 4);
+  add_or_repoint(REST, &rest, Atom::DOUBLE, 4);
+  const int tagint_type = sizeof(tagint) == 8 ? Atom::BIGINT : Atom::INT;
+  add_or_repoint(PREV, &prev, tagint_type, 0);
+  add_or_repoint(NEXT, &next, tagint_type, 0);
 
   // quat and omega change every step: forward comm; static ones: border
+  // the rest rotation of each joint travels in the Velocities section, the
+  // one per-atom section LAMMPS lets an atom style extend (velocities of
+  // inertialess segments are recomputed anyway), so write_data keeps it
   fields_grow = (char *) "molecule num_bond bond_type bond_atom nspecial special "
-                         "radius rmass omega torque halflen fiber_quat";
+                         "radius rmass omega torque halflen fiber_quat fiber_rest "
+                         "fiber_prev fiber_next";
   fields_copy = (char *) "molecule num_bond bond_type bond_atom nspecial special "
-                         "radius rmass omega halflen fiber_quat";
+                         "radius rmass omega halflen fiber_quat fiber_rest fiber_prev fiber_next";
   fields_comm = (char *) "fiber_quat";
   fields_comm_vel = (char *) "fiber_quat omega";
   fields_reverse = (char *) "torque";
-  fields_border = (char *) "molecule radius rmass halflen fiber_quat";
-  fields_border_vel = (char *) "molecule radius rmass halflen fiber_quat omega";
+  fields_border = (char *) "molecule radius rmass halflen fiber_quat fiber_rest fiber_prev "
+                           "fiber_next";
+  fields_border_vel = (char *) "molecule radius rmass halflen fiber_quat fiber_rest fiber_prev "
+                               "fiber_next omega";
   fields_exchange = (char *) "molecule num_bond bond_type bond_atom nspecial special "
-                             "radius rmass omega halflen fiber_quat";
+                             "radius rmass omega halflen fiber_quat fiber_rest fiber_prev "
+                             "fiber_next";
   fields_restart = (char *) "molecule num_bond bond_type bond_atom "
-                            "radius rmass omega halflen fiber_quat";
-  fields_create = (char *) "molecule num_bond nspecial radius rmass omega halflen fiber_quat";
+                            "radius rmass omega halflen fiber_quat fiber_rest fiber_prev fiber_next";
+  fields_create = (char *) "molecule num_bond nspecial radius rmass omega halflen fiber_quat "
+                           "fiber_rest fiber_prev fiber_next";
   fields_data_atom = (char *) "id molecule type radius halflen fiber_quat x";
-  fields_data_vel = (char *) "id v omega";
+  fields_data_vel = (char *) "id v omega fiber_rest";
 
   setup_fields();
 }
@@ -89,6 +102,24 @@ double **AtomVecFiberSeg::quat_of(Atom *atom)
   return a ? *static_cast<double ***>(a) : nullptr;
 }
 
+double **AtomVecFiberSeg::rest_of(Atom *atom)
+{
+  void *a = peratom_address(atom, REST);
+  return a ? *static_cast<double ***>(a) : nullptr;
+}
+
+tagint *AtomVecFiberSeg::prev_of(Atom *atom)
+{
+  void *a = peratom_address(atom, PREV);
+  return a ? *static_cast<tagint **>(a) : nullptr;
+}
+
+tagint *AtomVecFiberSeg::next_of(Atom *atom)
+{
+  void *a = peratom_address(atom, NEXT);
+  return a ? *static_cast<tagint **>(a) : nullptr;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void AtomVecFiberSeg::grow_pointers()
@@ -116,6 +147,8 @@ void AtomVecFiberSeg::create_atom_post(int i)
   halflen[i] = 1.0;
   quat[i][0] = 1.0;
   quat[i][1] = quat[i][2] = quat[i][3] = 0.0;
+  rest[i][0] = rest[i][1] = rest[i][2] = rest[i][3] = 0.0;
+  prev[i] = next[i] = 0;
   set_mass(i);
 }
 
@@ -139,6 +172,8 @@ void AtomVecFiberSeg::data_atom_post(int i)
   for (int k = 0; k < 4; k++) q[k] /= norm;
   set_mass(i);
   omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+  rest[i][0] = rest[i][1] = rest[i][2] = rest[i][3] = 0.0;
+  prev[i] = next[i] = 0;
   num_bond[i] = 0;
   nspecial[i][0] = nspecial[i][1] = nspecial[i][2] = 0;
 }

@@ -30,14 +30,23 @@ class AtomVecFiberSeg : public AtomVec {
   // names of the per-atom arrays this style adds to atom->peratom
   static constexpr const char *HALFLEN = "halflen";
   static constexpr const char *QUAT = "fiber_quat";
+  static constexpr const char *REST = "fiber_rest";
+  static constexpr const char *PREV = "fiber_prev";
+  static constexpr const char *NEXT = "fiber_next";
 
   // the style's arrays, for the other FIBER styles (nullptr if not in use)
   static double *halflen_of(class Atom *);
   static double **quat_of(class Atom *);
+  static double **rest_of(class Atom *);
+  static tagint *prev_of(class Atom *);
+  static tagint *next_of(class Atom *);
 
  private:
   double *halflen;    // half-length l of the cylindrical part
   double **quat;      // unit quaternion (w,x,y,z), body -> lab, axis = body e3
+  double **rest;      // rest relative rotation q_prev^* q of the joint to the
+                      // previous segment; (0,0,0,0) = not set (fix fiber/joint)
+  tagint *prev, *next;    // neighbours along the fiber (0 = end), set by fix fiber/joint
   double *radius, *rmass;
   double **omega;
   int *num_bond;

@@ -132,27 +132,53 @@ void ComputeStressSlenderbody::fiber_geometry()
   }
   centroid_local.assign(multi_segment ? 3 * nf : 0, 0.0);
   centroid.assign(multi_segment ? 3 * nf : 0, 0.0);
+  ref_local.assign(multi_segment ? 3 * nf : 0, 0.0);
+  ref.assign(multi_segment ? 3 * nf : 0, 0.0);
+  if (multi_segment) {
+    std::vector<tagint> mine(nf, MAXTAGINT);
+    for (int i = 0; i < nlocal; i++)
+      if (mask[i] & groupbit) mine[molecule[i]] = std::min(mine[molecule[i]], atom->tag[i]);
+    ref_tag.assign(nf, 0);
+    MPI_Allreduce(mine.data(), ref_tag.data(), n, MPI_LMP_TAGINT, MPI_MIN, world);
+  }
 }
 
-/* centroid of every fiber in unwrapped coordinates (MODEL.md 5.4 term b) */
+/* Centroid of every fiber relative to its reference segment (MODEL.md 5.4
+   term b), from minimum-image displacements: image flags are not used, since
+   in long shear runs they wrap around (10 bits in this LAMMPS build) for
+   fibers that stream across the box hundreds of times. Fibers must be
+   shorter than half the box. */
 
 void ComputeStressSlenderbody::fiber_centroids()
 {
   const int nlocal = atom->nlocal;
   double **x = atom->x;
-  const imageint *image = atom->image;
-  const tagint *molecule = atom->molecule;
+  const tagint *molecule = atom->molecule, *tag = atom->tag;
   const int *mask = atom->mask;
+  const int n3 = static_cast<int>(ref.size());
+  std::fill(ref_local.begin(), ref_local.end(), 0.0);
+  for (int i = 0; i < nlocal; i++)
+    if ((mask[i] & groupbit) && tag[i] == ref_tag[molecule[i]])
+      for (int k = 0; k < 3; k++) ref_local[3 * molecule[i] + k] = x[i][k];
+  MPI_Allreduce(ref_local.data(), ref.data(), n3, MPI_DOUBLE, MPI_SUM, world);
   std::fill(centroid_local.begin(), centroid_local.end(), 0.0);
-  double xu[3];
+  double d[3];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    domain->unmap(x[i], image[i], xu);
     const tagint m = molecule[i];
-    for (int k = 0; k < 3; k++) centroid_local[3 * m + k] += xu[k] / count[m];
+    relative_position(i, d);
+    for (int k = 0; k < 3; k++) centroid_local[3 * m + k] += d[k] / count[m];
   }
-  MPI_Allreduce(centroid_local.data(), centroid.data(), static_cast<int>(centroid.size()),
-                MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(centroid_local.data(), centroid.data(), n3, MPI_DOUBLE, MPI_SUM, world);
+}
+
+/* minimum-image position of local atom i relative to its fiber's reference */
+
+void ComputeStressSlenderbody::relative_position(int i, double *d) const
+{
+  const tagint m = atom->molecule[i];
+  for (int k = 0; k < 3; k++) d[k] = atom->x[i][k] - ref[3 * m + k];
+  domain->minimum_image(d);
 }
 
 /* ----------------------------------------------------------------------
@@ -160,7 +186,7 @@ void ComputeStressSlenderbody::fiber_centroids()
    (a) 4 pi eta0 l^3 / (3 ln 2r_p) [E.pp + pp.E - pp (p.E.p) - (p pdot + pdot p)],
        pdot = (omega - Omega) x p, the rotation relative to the fluid (5.2)
    (b) 4 pi eta0 l / ln 2r_p [v dr + dr v], v = (1 - pp/2)(U(r) - rdot),
-       dr = r - r_c (unwrapped; zero for one-segment fibers)
+       dr = r - r_c (minimum image within the fiber; zero for one-segment fibers)
    vector: xx yy zz xy xz yz, eta_sp = sigma_fg/(eta0 Gamma_fg), N1 = sigma_ff - sigma_gg
 ------------------------------------------------------------------------- */
 
@@ -176,7 +202,6 @@ void ComputeStressSlenderbody::compute_vector()
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **quat = AtomVecFiberSeg::quat_of(atom);
   const double *halflen = AtomVecFiberSeg::halflen_of(atom);
-  const imageint *image = atom->image;
   const tagint *molecule = atom->molecule;
   const int *mask = atom->mask;
 
@@ -197,7 +222,7 @@ void ComputeStressSlenderbody::compute_vector()
       const Eigen::Map<const Eigen::Vector3d> xi(x[i]), vi(v[i]);
       const Eigen::Vector3d du = flow.velocity(xi) - vi;
       const Eigen::Vector3d vv = du - 0.5 * p.dot(du) * p;
-      domain->unmap(x[i], image[i], xu);
+      relative_position(i, xu);
       const Eigen::Vector3d dr(xu[0] - centroid[3 * m], xu[1] - centroid[3 * m + 1],
                                xu[2] - centroid[3 * m + 2]);
       S += (4.0 * MY_PI * eta0 * l * il) * (vv * dr.transpose() + dr * vv.transpose());

@@ -35,11 +35,13 @@ class ComputeStressSlenderbody : public Compute {
   tagint maxmol;
   std::vector<double> inv_log2rp;    // 1/ln(2 r_p) of each fiber
   bool multi_segment;                // some fiber has > 1 segment: term (b) is needed
-  std::vector<double> centroid_local, centroid;
+  std::vector<double> centroid_local, centroid, ref_local, ref;
   std::vector<int> count;
+  std::vector<tagint> ref_tag;       // lowest atom ID of each fiber: its reference segment
 
   void fiber_geometry();
   void fiber_centroids();
+  void relative_position(int i, double *d) const;
 };
 
 }    // namespace LAMMPS_NS

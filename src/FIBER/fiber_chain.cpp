@@ -36,6 +36,7 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
   Gb.resize(nj);
   C.resize(nj);
   Y.resize(nj);
+  rep.resize(nj);
 
   // hinge torques Y^n (MODEL.md 4.3) and angle diagnostics
   for (int k = 0; k < nj; k++) {
@@ -50,11 +51,12 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
     double dph = ph - ph0;
     if (dph > M_PI) dph -= 2 * M_PI;
     if (dph < -M_PI) dph += 2 * M_PI;
-    diag.sum_dtheta += std::fabs(th - th0);
-    diag.sum_dphi += std::fabs(dph);
-    diag.max_psi = std::max(diag.max_psi, psi.norm());
     const Eigen::Vector3d g = (links[k].x + links[k].l * links[k].p) - (links[k + 1].x - links[k + 1].l * links[k + 1].p);
-    diag.max_gap = std::max(diag.max_gap, g.norm());
+    rep[k] = {std::fabs(th - th0), std::fabs(dph), g.norm(), 0.0, psi.norm()};
+    diag.sum_dtheta += rep[k].dtheta;
+    diag.sum_dphi += rep[k].dphi;
+    diag.max_psi = std::max(diag.max_psi, rep[k].psi);
+    diag.max_gap = std::max(diag.max_gap, rep[k].gap);
   }
   diag.njoints += nj;
 
@@ -141,6 +143,7 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
     Vec6 r = Ga[k] * va + Gb[k] * vb;
     double res = r.head<3>().norm();
     if (implicit) res = std::max(res, (r.tail<3>() + C[k].bottomRightCorner<3, 3>() * (lambda6[k].tail<3>() - Y[k])).norm());
+    rep[k].residual = res;
     diag.max_residual = std::max(diag.max_residual, res);
   }
 }

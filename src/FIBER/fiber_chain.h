@@ -37,8 +37,13 @@ struct ChainDiagnostics {
   bool ok = true;                 // false if the joint system was not positive definite
 };
 
+struct JointReport {              // per joint of the last solve
+  double dtheta, dphi, gap, residual, psi;
+};
+
 class ChainSolver {
  public:
+  const std::vector<JointReport> &report() const { return rep; }
   // Constraint (joint) forces and torques, including the hinge torques, on
   // every link: Fc[s], Tc[s]. Explicit hinges add Y^n to the free torques and
   // solve the 3x3-block ball-joint system; implicit hinges solve the 6x6-block
@@ -52,6 +57,7 @@ class ChainSolver {
   using Vec6 = Eigen::Matrix<double, 6, 1>;
   std::vector<Mat6> M, Ga, Gb, C;    // per link mobility; per joint Jacobian w.r.t. links k, k+1; compliance
   std::vector<Vec6> V0, lam, gf;    // free velocities, multipliers, J^T Lambda
+  std::vector<JointReport> rep;
   std::vector<Eigen::Vector3d> Y;
   BlockTridiagonal<6> W6;
   BlockTridiagonal<3> W3;

@@ -10,6 +10,7 @@
 #include "compute_stress_slenderbody.h"
 #include "create_box.h"
 #include "fix_fiber_inertialess.h"
+#include "fix_fiber_joint.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
@@ -45,6 +46,7 @@ void register_maps(LAMMPS *lmp)
 {
   (*lmp->atom->avec_map)["fiberseg"] = &avec_creator<AtomVecFiberSeg>;
   (*lmp->modify->fix_map)["fiber/inertialess"] = &fix_creator<FixFiberInertialess>;
+  (*lmp->modify->fix_map)["fiber/joint"] = &fix_creator<FixFiberJoint>;
   (*lmp->modify->compute_map)["stress/slenderbody"] = &compute_creator<ComputeStressSlenderbody>;
 }
 
@@ -116,6 +118,11 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   plugin.name = "fiber/inertialess";
   plugin.info = "FIBER fix fiber/inertialess (overdamped fiber segments)";
   plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberInertialess>);
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "fiber/joint";
+  plugin.info = "FIBER fix fiber/joint (joints and hinges of flexible fibers)";
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberJoint>);
   (*reg)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -11,6 +11,7 @@
 #include "error.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_velocity.h"
+#include "fix_fiber_joint.h"
 #include "fmt/format.h"
 #include "memory.h"
 #include "modify.h"
@@ -34,7 +35,8 @@ constexpr int NHIST = 9;
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), re_mode(RE_FACTOR), re_value(0.7),
-    history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0)
+    history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0),
+    joint(nullptr), deform(nullptr)
 {
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2] [re_factor <f> | re <r_e>]";
@@ -120,6 +122,18 @@ void FixFiberInertialess::init()
     error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
+  cache_radius = cache_halflen = -1.0;    // eta0 or re may differ from the last run
+
+  deform = nullptr;
+  for (int j = 0; j < modify->nfix; j++)
+    if (strncmp(modify->fix[j]->style, "deform", 6) == 0) deform = modify->fix[j];
+
+  joint = nullptr;
+  for (int j = 0; j < modify->nfix; j++)
+    if (strcmp(modify->fix[j]->style, "fiber/joint") == 0) {
+      if (joint) error->all(FLERR, "Only one fix fiber/joint is allowed");
+      joint = static_cast<FixFiberJoint *>(modify->fix[j]);
+    }
 
   // Fixes run their setup in the order they were defined: a force fix defined
   // after this one adds its setup force only after our setup solve. The first
@@ -191,6 +205,9 @@ const SegmentMobility &FixFiberInertialess::mobility(double radius, double halfl
 void FixFiberInertialess::solve_velocities(bool shift_history)
 {
   const AmbientFlow flow = current_flow();
+  // joint and hinge forces of multi-segment fibers (MODEL.md 2.5, 7.2)
+  if (joint) joint->constrain(flow, this, shift_history);
+  double **fc = joint ? joint->fcon : nullptr, **tc = joint ? joint->tcon : nullptr;
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
   double **quat = AtomVecFiberSeg::quat_of(atom);
@@ -202,7 +219,12 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const Eigen::Map<const Eigen::Vector3d> xi(x[i]), Fi(f[i]), Ti(torque[i]);
+    const Eigen::Map<const Eigen::Vector3d> xi(x[i]);
+    Eigen::Vector3d Fi(f[i][0], f[i][1], f[i][2]), Ti(torque[i][0], torque[i][1], torque[i][2]);
+    if (fc) {
+      Fi += Eigen::Map<const Eigen::Vector3d>(fc[i]);
+      Ti += Eigen::Map<const Eigen::Vector3d>(tc[i]);
+    }
     const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
     FiberNumerics::segment_velocity(flow, mobility(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
     const Eigen::Vector3d Ux = flow.velocity(xi), u = vi - Ux;
@@ -239,6 +261,7 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
 void FixFiberInertialess::setup(int /*vflag*/)
 {
   dtv = update->dt;
+  if (joint) joint->setup_run(this);
   // The velocities of the configuration at the start of the run. The AB2
   // history stays what the last step of the previous run (or the restart
   // file) left, so "run N; run N" equals "run 2N".
@@ -279,6 +302,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     }
     history_valid = history != nullptr;
     history_dt = dtv;
+    advance_box();
     return;
   }
 
@@ -296,6 +320,23 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     FiberNumerics::quat_advance(quat[i], wbar, dtv);
     for (int k = 0; k < 3; k++) h[6 + k] = dtv * vbar[k];
   }
+  advance_box();
+}
+
+/* ----------------------------------------------------------------------
+   The segments now stand at the new time, but fix deform moves the box only
+   at the end of the step, so remaps, ghost images, joints and contacts would
+   see a box one step old: periodic images across a sheared boundary would be
+   off by gdot L_z dt (0.4 at L_z = 40, dt gdot = 0.01, far more than a fiber
+   radius). fix deform sets the box from the step number (idempotent), so
+   setting it here already makes box and positions agree for the whole step;
+   its own end_of_step then finds the box where it is. (fix nh likewise
+   changes the box inside initial_integrate.)
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::advance_box()
+{
+  if (deform) deform->end_of_step();
 }
 
 /* ---------------------------------------------------------------------- */

@@ -49,6 +49,9 @@ class FixFiberInertialess : public Fix {
   double viscosity() const { return eta0; }
   FiberNumerics::AmbientFlow current_flow() const;
   double aspect_ratio_of(double radius, double halflen) const;
+  bool scheme_is_ab2() const { return scheme == AB2; }
+  // one-entry cache: segments of one geometry share their mobility
+  const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
 
  private:
   double eta0;        // fluid viscosity
@@ -68,11 +71,11 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   bigint max_stamp;
 
-  // one-entry cache: segments of one geometry share their mobility
   double cache_radius, cache_halflen;
   FiberNumerics::SegmentMobility cache_mob;
-
-  const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
+  class FixFiberJoint *joint;    // constraint rows of the joints, if defined
+  class Fix *deform;             // fix deform, whose box must follow our positions
+  void advance_box();
   void solve_velocities(bool shift_history);
   void check_segments();
 };
