@@ -24,6 +24,8 @@ endforeach()
 set_tests_properties(mpi PROPERTIES LABELS mpi)
 
 # the Python module (lammps_fiber) under Debian's interpreter
-add_test(NAME python COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
-set_tests_properties(python PROPERTIES TIMEOUT 600
-  ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")
+foreach(t module builders)
+  add_test(NAME python_${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
+  set_tests_properties(python_${t} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")
+endforeach()

@@ -59,6 +59,57 @@ WRONG_STYLE = [
 ]
 
 
+def chain_data(d, fibers, bonds, gap=0.0, name="data.chain"):
+    """segments along z (halflen 1, radius 0.05) touching end to end; fibers[k]
+    is the fiber ID of segment k+1; bonds are (i, j) pairs"""
+    lines = ["%d %d 1 0.05 1.0 1 0 0 0 5 5 %.17g" % (k + 1, f, 2.0 + (2.0 + gap) * k) for k, f in enumerate(fibers)]
+    path = os.path.join(d, name)
+    with open(path, "w") as f:
+        f.write("FIBER joint error test\n\n%d atoms\n%d bonds\n1 atom types\n1 bond types\n\n"
+                "0 20 xlo xhi\n0 20 ylo yhi\n0 20 zlo zhi\n0 0 0 xy xz yz\n\nAtoms # fiberseg\n\n%s\n"
+                % (len(fibers), len(bonds), "\n".join(lines)))
+        if bonds:
+            f.write("\nBonds\n\n" + "\n".join("%d 1 %d %d" % (b + 1, i, j) for b, (i, j) in enumerate(bonds)) + "\n")
+    return path
+
+
+JHEAD = "units lj\natom_style fiberseg\nbond_style zero\nread_data {data}\nbond_coeff *\ncomm_modify cutoff 12\n"
+EULER = "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
+JOINT_CASES = [
+    ("joint without integrator", "fix j all fiber/joint kappa 1\nrun 0\n", "needs fix fiber/inertialess"),
+    ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1\nfix j all fiber/joint kappa 1\nrun 0\n",
+     "hinges implicit needs fix fiber/inertialess scheme euler"),
+    ("no stiffness", EULER + "fix j all fiber/joint twist 0.5\n", "needs a stiffness: seff, kappa, ei or rigid"),
+    ("stiffness twice", EULER + "fix j all fiber/joint kappa 1 seff 2\n", "give the stiffness once"),
+    ("negative kappa", EULER + "fix j all fiber/joint kappa -1\n", "kappa = -1 is not allowed"),
+    ("zero twist ratio", EULER + "fix j all fiber/joint kappa 1 twist 0\n", "twist = 0 is not allowed"),
+    ("bad shape", EULER + "fix j all fiber/joint kappa 1 shape 4 0\n", "shape 4 0 is not allowed"),
+    ("unknown hinges", EULER + "fix j all fiber/joint kappa 1 hinges soft\n", "hinges soft is unknown"),
+    ("rigid explicit", EULER + "fix j all fiber/joint rigid hinges explicit\n", "rigid needs hinges implicit"),
+    ("unknown joint keyword", EULER + "fix j all fiber/joint kappa 1 spring 3\n", "keyword spring is unknown"),
+    ("seff without deform", EULER + "fix j all fiber/joint seff 0.05\nrun 0\n", "seff needs the shear rate"),
+]
+
+
+def loop_data(d):
+    """three segments closing a triangle of side 2: a geometrically closed loop"""
+    import math
+    from fibertest import quat_from_axis
+    v = [(5.0, 5.0, 5.0), (7.0, 5.0, 5.0), (6.0, 5.0 + math.sqrt(3.0), 5.0)]
+    lines = []
+    for k in range(3):
+        a, b = v[k], v[(k + 1) % 3]
+        p = [(b[i] - a[i]) / 2.0 for i in range(3)]
+        c = [(a[i] + b[i]) / 2.0 for i in range(3)]
+        q = quat_from_axis(p)
+        lines.append("%d 1 1 0.05 1.0 %.17g %.17g %.17g %.17g %.17g %.17g %.17g" % ((k + 1,) + tuple(q) + tuple(c)))
+    path = os.path.join(d, "data.loop")
+    with open(path, "w") as f:
+        f.write("loop\n\n3 atoms\n3 bonds\n1 atom types\n1 bond types\n\n0 20 xlo xhi\n0 20 ylo yhi\n0 20 zlo zhi\n"
+                "0 0 0 xy xz yz\n\nAtoms # fiberseg\n\n%s\n\nBonds\n\n1 1 1 2\n2 1 2 3\n3 1 3 1\n" % "\n".join(lines))
+    return path
+
+
 def write_data(d, atoms):
     path = os.path.join(d, "data.test")
     with open(path, "w") as f:
@@ -83,6 +134,27 @@ def main():
                 "Masses\n\n1 1\n\nAtoms # atomic\n\n1 1 5 5 5\n")
     for name, body, expected in WRONG_STYLE:
         expect_error(res, name, "units lj\natom_style atomic\nread_data data.atomic\n" + body, expected, d)
+
+    # fix fiber/joint: arguments, then topology of the data file
+    good = chain_data(d, [1, 1, 1], [(1, 2), (2, 3)])
+    for name, body, expected in JOINT_CASES:
+        expect_error(res, name, JHEAD.format(data=good) + body, expected, d)
+    run = EULER + "fix j all fiber/joint kappa 1\nrun 0\n"
+    topo = [
+        ("joint across fibers", chain_data(d, [1, 2], [(1, 2)], name="d1"), "joins fiber 1 to fiber 2"),
+        ("branch", chain_data(d, [1, 1, 1], [(1, 2), (1, 3)], name="d2"), "has 2 joints to following segments"),
+        ("three neighbours", chain_data(d, [1, 1, 1, 1], [(1, 2), (3, 2), (4, 2)], name="d3"), "is joined to 3 segments"),
+        ("loop", loop_data(d), "form a loop"),
+        ("open joint", chain_data(d, [1, 1], [(1, 2)], gap=0.5, name="d5"), "joint 1 -> 2 is open by 0.5"),
+        ("unjoined segment in a fiber", chain_data(d, [1, 1, 1], [(1, 2)], name="d6"), "only 2 of them are joined"),
+    ]
+    for name, data, expected in topo:
+        expect_error(res, name, JHEAD.format(data=data) + run, expected, d)
+    expect_error(res, "newton bond off", JHEAD.format(data=good).replace("bond_style zero", "newton on off\nbond_style zero")
+                 + run, "needs newton_bond on", d)
+    expect_error(res, "communication cutoff shorter than the fiber",
+                 JHEAD.format(data=good).replace("comm_modify cutoff 12", "comm_modify cutoff 3") + run,
+                 "communication cutoff 3 is shorter than the longest fiber (6)", d)
 
     # ways to get the styles
     data = write_data(d, GOOD_ATOM)

@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
-"""The same sheared rod suspension on 1, 2 and 4 MPI ranks: trajectories agree
-to 1e-10 (relative to the box) and the stress to 1e-10 relative. Rods cross
-processor and periodic boundaries (fix deform xz, remap v, flips)."""
+"""The same sheared suspensions on 1, 2 and 4 MPI ranks: trajectories agree to
+1e-10 (relative to the box) and the stress to 1e-10 relative. Rods and jointed
+fibers (fix fiber/joint, explicit and implicit hinges) cross processor and
+periodic boundaries (fix deform xz, remap v, flips)."""
 import os
+import subprocess
+import sys
 import tempfile
 
 from fibertest import Results, run_lmp, write_rods
@@ -25,6 +28,35 @@ run 3000
 """
 
 
+FIBERS = """
+units lj
+atom_style fiberseg
+bond_style zero
+read_data fibers.data
+bond_coeff *
+comm_modify cutoff 11
+timestep 0.01
+fix flow all deform 1 xz erate 1.0 remap v flip yes
+fix push all addforce 0.0 0.01 0.02
+fix move all fiber/inertialess eta0 1.0 scheme {scheme}
+fix joint all fiber/joint seff 0.05 hinges {hinges}
+compute sig all stress/slenderbody
+compute p all property/atom px py pz
+fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8] f_joint[1] f_joint[2] file stress.txt format " %.17g"
+dump d all custom {steps} traj.dump id x y z c_p[1] c_p[2] c_p[3] omegax omegay omegaz
+dump_modify d sort id format float %.17g
+run {steps}
+"""
+
+
+def write_fibers(path):
+    repo = os.path.join(os.path.dirname(__file__), "..", "..")
+    env = dict(os.environ, PYTHONPATH=os.path.join(repo, "python"))
+    subprocess.run([sys.executable, "-m", "lammps_fiber.build", "fibers", "--nseg", "5", "--rp", "30", "--nl3", "3",
+                    "--zeta", "2", "--theta", "0.3", "--phi", "0.2", "--seed", "4", "-o", path],
+                   check=True, env=env, capture_output=True)
+
+
 def read_dump(path):
     rows = {}
     with open(path) as f:
@@ -41,31 +73,52 @@ def read_stress(path):
         return [[float(c) for c in l.split()] for l in f if l.strip() and not l.startswith("#")]
 
 
+def compare(res, scene, out, box):
+    if 1 not in out:
+        return
+    ref_traj, ref_sig = out[1]
+    for np in (2, 4):
+        if np not in out:
+            continue
+        traj, sig = out[np]
+        dmax = max(abs(a - b) for k in ref_traj for a, b in zip(ref_traj[k], traj[k]))
+        res.check(set(traj) == set(ref_traj) and dmax < 1e-10 * box,
+                  "%s: trajectories 1 vs %d ranks" % (scene, np), "max diff %g" % dmax)
+        smax = max(abs(a - b) / max(abs(a), 1e-300) for ra, rb in zip(ref_sig, sig) for a, b in zip(ra, rb))
+        res.check(len(sig) == len(ref_sig) and smax < 1e-10, "%s: stress 1 vs %d ranks" % (scene, np),
+                  "max rel diff %g" % smax)
+        print("  %s np=%d: max trajectory diff %.3g, max stress rel diff %.3g" % (scene, np, dmax, smax))
+
+
+def run_scene(res, base, scene, script, prepare):
+    out = {}
+    for np in (1, 2, 4):
+        d = os.path.join(base, "%s_np%d" % (scene, np))
+        os.makedirs(d)
+        prepare(d)
+        rc, log = run_lmp(script, d, nprocs=np, timeout=600)
+        res.check(rc == 0, "%s: run on %d ranks" % (scene, np), log[-2000:] if rc != 0 else "")
+        if rc == 0:
+            out[np] = (read_dump(os.path.join(d, "traj.dump")), read_stress(os.path.join(d, "stress.txt")))
+    return out
+
+
 def main():
     res = Results()
     base = tempfile.mkdtemp(prefix="fiber_mpi_")
-    out = {}
-    for np in (1, 2, 4):
-        d = os.path.join(base, "np%d" % np)
-        os.makedirs(d)
-        write_rods(os.path.join(d, "rods.data"), 60, 12.0, 0.05, 1.0, seed=7)
-        rc, log = run_lmp(SCRIPT, d, nprocs=np, timeout=600)
-        res.check(rc == 0, "run on %d ranks" % np, log[-2000:] if rc != 0 else "")
-        if rc == 0:
-            out[np] = (read_dump(os.path.join(d, "traj.dump")), read_stress(os.path.join(d, "stress.txt")))
-    if 1 in out:
-        ref_traj, ref_sig = out[1]
-        for np in (2, 4):
-            if np not in out:
-                continue
-            traj, sig = out[np]
-            dmax = max(abs(a - b) for k in ref_traj for a, b in zip(ref_traj[k], traj[k]))
-            res.check(set(traj) == set(ref_traj) and dmax < 1e-10 * 12.0,
-                      "trajectories 1 vs %d ranks" % np, "max diff %g" % dmax)
-            smax = max(abs(a - b) / max(abs(a), 1e-300) for ra, rb in zip(ref_sig, sig) for a, b in zip(ra, rb))
-            res.check(len(sig) == len(ref_sig) and smax < 1e-10, "stress 1 vs %d ranks" % np,
-                      "max rel diff %g" % smax)
-            print("  np=%d: max trajectory diff %.3g, max stress rel diff %.3g" % (np, dmax, smax))
+    out = run_scene(res, base, "rods", SCRIPT, lambda d: write_rods(os.path.join(d, "rods.data"), 60, 12.0, 0.05, 1.0, seed=7))
+    compare(res, "rods", out, 12.0)
+    data = os.path.join(base, "fibers.data")
+    write_fibers(data)
+    for scheme, hinges in (("euler", "implicit"), ("ab2", "explicit")):
+        steps = 2000 if hinges == "implicit" else 400
+        dt_script = FIBERS.format(scheme=scheme, hinges=hinges, steps=steps)
+        if hinges == "explicit":    # below the explicit twist limit of MODEL 7.1
+            dt_script = dt_script.replace("timestep 0.01", "timestep 0.0002")
+        scene = "fibers-%s" % hinges
+        out = run_scene(res, base, scene, dt_script,
+                        lambda d: os.symlink(data, os.path.join(d, "fibers.data")))
+        compare(res, scene, out, 20.0)
     res.finish()
 
 
