@@ -3,3 +3,8 @@
 add_executable(bench_inertialess bench_inertialess.cpp)
 target_link_libraries(bench_inertialess PRIVATE fiber)
 set_target_properties(bench_inertialess PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+
+add_executable(bench_joint bench_joint.cpp)
+target_include_directories(bench_joint PRIVATE ${CMAKE_SOURCE_DIR}/tests/lammps)
+target_link_libraries(bench_joint PRIVATE fiber)
+set_target_properties(bench_joint PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")

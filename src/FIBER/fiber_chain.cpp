@@ -32,8 +32,6 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
   if (nj < 1) return;
   M.resize(n);
   V0.resize(n);
-  Ga.resize(nj);
-  Gb.resize(nj);
   C.resize(nj);
   Y.resize(nj);
   rep.resize(nj);
@@ -75,35 +73,65 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
     V0[s].tail<3>() = flow.Omega + L.m.lambda * L.p.cross(flow.E * L.p) + M[s].bottomRightCorner<3, 3>() * T;
   }
 
-  // joint Jacobian rows: w_k = (v_k + w_k x l_k p_k) - (v_(k+1) - w_(k+1) x l p_(k+1)),
-  // hinge rows omega_k - omega_(k+1); forces J^T Lambda
+  // Joint Jacobian rows w_k = (v_k + w_k x l_k p_k) - (v_(k+1) - w_(k+1) x l p_(k+1))
+  // and hinge rows omega_k - omega_(k+1): with respect to (v, omega) of link k
+  // G_a = [[I, -l [p]x], [0, I]], of link k+1 G_b = [[-I, -l [p]x], [0, -I]].
+  // W = J M J^T in closed 3x3 pieces ([p]x M_r = mu_r_perp [p]x,
+  // -[p]x M_r [p]x = mu_r_perp (1 - pp)), MODEL.md 2.5:
+  //   G_a M G_a^T = [[Mt + A, -B], [B, Mr]],  G_b M G_b^T = [[Mt + A, B], [-B, Mr]]
+  //   G_a(k) M_k G_b(k-1)^T = [[-Mt + A, B], [B, -Mr]]
+  // with A = l^2 mu_r_perp (1 - pp), B = l mu_r_perp [p]x of the shared link.
   for (int k = 0; k < nj; k++) {
-    const ChainLink &a = links[k], &b = links[k + 1];
-    Ga[k].setZero();
-    Gb[k].setZero();
-    Ga[k].topLeftCorner<3, 3>().setIdentity();
-    Ga[k].topRightCorner<3, 3>() = -a.l * cross_matrix(a.p);
-    Ga[k].bottomRightCorner<3, 3>().setIdentity();
-    Gb[k].topLeftCorner<3, 3>() = -Eigen::Matrix3d::Identity();
-    Gb[k].topRightCorner<3, 3>() = -b.l * cross_matrix(b.p);
-    Gb[k].bottomRightCorner<3, 3>() = -Eigen::Matrix3d::Identity();
     C[k].setZero();
     if (implicit) {
       // compliance (dt K)^-1 with K = R diag(kb, kb, kt) R^T of link k+1 (7.2)
-      const Eigen::Matrix3d R = b.q.toRotationMatrix();
+      const Eigen::Matrix3d R = links[k + 1].q.toRotationMatrix();
       const Eigen::Vector3d inv(1.0 / joints[k].kb, 1.0 / joints[k].kb, 1.0 / joints[k].kt);
       C[k].bottomRightCorner<3, 3>() = R * inv.asDiagonal() * R.transpose() / dt;
     }
   }
+  auto pieces = [&](int s, Eigen::Matrix3d &Mt, Eigen::Matrix3d &Mr, Eigen::Matrix3d &A, Eigen::Matrix3d &B) {
+    const ChainLink &L = links[s];
+    Mt = M[s].topLeftCorner<3, 3>();
+    Mr = M[s].bottomRightCorner<3, 3>();
+    A = L.l * L.l * L.m.mu_r_perp * (Eigen::Matrix3d::Identity() - L.p * L.p.transpose());
+    B = L.l * L.m.mu_r_perp * cross_matrix(L.p);
+  };
+  // G_a V (joint k, link k) and G_b V (link k+1), for the right-hand side
+  auto Ga_v = [&](int s, const Vec6 &V) {
+    Vec6 r;
+    r.head<3>() = V.head<3>() - links[s].l * links[s].p.cross(V.tail<3>());
+    r.tail<3>() = V.tail<3>();
+    return r;
+  };
+  auto Gb_v = [&](int s, const Vec6 &V) {
+    Vec6 r;
+    r.head<3>() = -V.head<3>() - links[s].l * links[s].p.cross(V.tail<3>());
+    r.tail<3>() = -V.tail<3>();
+    return r;
+  };
+  Eigen::Matrix3d Mt0, Mr0, A0, B0, Mt1, Mr1, A1, B1;
 
   std::vector<Vec6> &lambda6 = lam;
   if (implicit) {
     W6.resize(nj);
     b6.resize(nj);
     for (int k = 0; k < nj; k++) {
-      W6.diag[k] = Ga[k] * M[k] * Ga[k].transpose() + Gb[k] * M[k + 1] * Gb[k].transpose() + C[k];
-      if (k > 0) W6.lower[k] = Ga[k] * M[k] * Gb[k - 1].transpose();
-      b6[k] = -(Ga[k] * V0[k] + Gb[k] * V0[k + 1]);
+      pieces(k, Mt0, Mr0, A0, B0);
+      pieces(k + 1, Mt1, Mr1, A1, B1);
+      Mat6 &D = W6.diag[k];
+      D.topLeftCorner<3, 3>() = Mt0 + A0 + Mt1 + A1;
+      D.topRightCorner<3, 3>() = -B0 + B1;
+      D.bottomLeftCorner<3, 3>() = B0 - B1;
+      D.bottomRightCorner<3, 3>() = Mr0 + Mr1 + C[k].bottomRightCorner<3, 3>();
+      if (k > 0) {
+        Mat6 &Lw = W6.lower[k];
+        Lw.topLeftCorner<3, 3>() = -Mt0 + A0;
+        Lw.topRightCorner<3, 3>() = B0;
+        Lw.bottomLeftCorner<3, 3>() = B0;
+        Lw.bottomRightCorner<3, 3>() = -Mr0;
+      }
+      b6[k] = -(Ga_v(k, V0[k]) + Gb_v(k + 1, V0[k + 1]));
       b6[k].tail<3>() += C[k].bottomRightCorner<3, 3>() * Y[k];
     }
     diag.ok = solve_block_tridiagonal<6>(W6, b6, work6) && diag.ok;
@@ -112,22 +140,27 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
     W3.resize(nj);
     b3.resize(nj);
     for (int k = 0; k < nj; k++) {
-      const auto ga = Ga[k].topRows<3>(), gb = Gb[k].topRows<3>();
-      W3.diag[k] = ga * M[k] * ga.transpose() + gb * M[k + 1] * gb.transpose();
-      if (k > 0) W3.lower[k] = ga * M[k] * Gb[k - 1].topRows<3>().transpose();
-      b3[k] = -(ga * V0[k] + gb * V0[k + 1]);
+      pieces(k, Mt0, Mr0, A0, B0);
+      pieces(k + 1, Mt1, Mr1, A1, B1);
+      W3.diag[k] = Mt0 + A0 + Mt1 + A1;
+      if (k > 0) W3.lower[k] = -Mt0 + A0;
+      b3[k] = -(Ga_v(k, V0[k]) + Gb_v(k + 1, V0[k + 1])).head<3>();
     }
     diag.ok = solve_block_tridiagonal<3>(W3, b3, work3) && diag.ok;
     lambda6.assign(nj, Vec6::Zero());
     for (int k = 0; k < nj; k++) lambda6[k].head<3>() = b3[k];
   }
 
-  // generalised constraint forces on the links, J^T Lambda
+  // generalised constraint forces on the links, J^T Lambda: link k gets
+  // (X, l p x X + Y), link k+1 gets (-X, l p x X - Y)  (Lambda = (X, Y))
   std::vector<Vec6> &f = gf;
   f.assign(n, Vec6::Zero());
   for (int k = 0; k < nj; k++) {
-    f[k] += Ga[k].transpose() * lambda6[k];
-    f[k + 1] += Gb[k].transpose() * lambda6[k];
+    const Eigen::Vector3d X = lambda6[k].head<3>(), Yn = lambda6[k].tail<3>();
+    f[k].head<3>() += X;
+    f[k].tail<3>() += links[k].l * links[k].p.cross(X) + Yn;
+    f[k + 1].head<3>() -= X;
+    f[k + 1].tail<3>() += links[k + 1].l * links[k + 1].p.cross(X) - Yn;
   }
   for (int s = 0; s < n; s++) {
     Fc[s] = f[s].head<3>();
@@ -140,7 +173,7 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
   // residual of the rows just solved, with the final velocities
   for (int k = 0; k < nj; k++) {
     const Vec6 va = V0[k] + M[k] * f[k], vb = V0[k + 1] + M[k + 1] * f[k + 1];
-    Vec6 r = Ga[k] * va + Gb[k] * vb;
+    const Vec6 r = Ga_v(k, va) + Gb_v(k + 1, vb);
     double res = r.head<3>().norm();
     if (implicit) res = std::max(res, (r.tail<3>() + C[k].bottomRightCorner<3, 3>() * (lambda6[k].tail<3>() - Y[k])).norm());
     rep[k].residual = res;

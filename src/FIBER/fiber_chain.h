@@ -55,7 +55,7 @@ class ChainSolver {
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6 = Eigen::Matrix<double, 6, 1>;
-  std::vector<Mat6> M, Ga, Gb, C;    // per link mobility; per joint Jacobian w.r.t. links k, k+1; compliance
+  std::vector<Mat6> M, C;    // per link mobility; per joint hinge compliance
   std::vector<Vec6> V0, lam, gf;    // free velocities, multipliers, J^T Lambda
   std::vector<JointReport> rep;
   std::vector<Eigen::Vector3d> Y;
@@ -63,8 +63,8 @@ class ChainSolver {
   BlockTridiagonal<3> W3;
   std::vector<BlockTridiagonal<6>::Vec> b6;
   std::vector<BlockTridiagonal<3>::Vec> b3;
-  std::vector<Eigen::LLT<BlockTridiagonal<6>::Block>> work6;
-  std::vector<Eigen::LLT<BlockTridiagonal<3>::Block>> work3;
+  std::vector<SmallCholesky<6>> work6;
+  std::vector<SmallCholesky<3>> work3;
 };
 
 // Post-step projection (MODEL.md 7.3b): centres rebuilt from the orientations,

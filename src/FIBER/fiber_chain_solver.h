@@ -7,8 +7,8 @@
 #ifndef FIBER_CHAIN_SOLVER_H
 #define FIBER_CHAIN_SOLVER_H
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 namespace FiberNumerics {
@@ -27,29 +27,84 @@ template <int B> struct BlockTridiagonal {
   int size() const { return static_cast<int>(diag.size()); }
 };
 
-// Solves W x = b in place of b. Workspace d (factored pivots) is resized
-// once and reused, so repeated solves of chains of one length allocate
-// nothing. Returns false if a pivot block is not positive definite.
+// Cholesky factor of a small SPD block with compile-time size: unrolled
+// loops on fixed arrays (Eigen's LLT dispatches 6x6 solves to its general
+// triangular kernels, several times slower at this size).
+template <int B> class SmallCholesky {
+ public:
+  using Block = Eigen::Matrix<double, B, B>;
+  using Vec = Eigen::Matrix<double, B, 1>;
+  bool compute(const Block &A)
+  {
+    for (int j = 0; j < B; j++) {
+      double d = A(j, j);
+      for (int k = 0; k < j; k++) d -= L[j][k] * L[j][k];
+      if (!(d > 0.0)) return false;
+      L[j][j] = std::sqrt(d);
+      inv[j] = 1.0 / L[j][j];
+      for (int i = j + 1; i < B; i++) {
+        double v = A(i, j);
+        for (int k = 0; k < j; k++) v -= L[i][k] * L[j][k];
+        L[i][j] = v * inv[j];
+      }
+    }
+    return true;
+  }
+  // x = A^-1 b, in place
+  template <class V> void solve_in_place(V &&b) const
+  {
+    for (int i = 0; i < B; i++) {
+      double v = b[i];
+      for (int k = 0; k < i; k++) v -= L[i][k] * b[k];
+      b[i] = v * inv[i];
+    }
+    for (int i = B - 1; i >= 0; i--) {
+      double v = b[i];
+      for (int k = i + 1; k < B; k++) v -= L[k][i] * b[k];
+      b[i] = v * inv[i];
+    }
+  }
+  Block solve(const Block &R) const
+  {
+    Block X = R;
+    for (int c = 0; c < B; c++) solve_in_place(X.col(c));
+    return X;
+  }
+  Vec solve(const Vec &r) const
+  {
+    Vec x = r;
+    solve_in_place(x);
+    return x;
+  }
+
+ private:
+  double L[B][B] = {}, inv[B] = {};
+};
+
+// Solves W x = b in place of b by block Thomas (block Cholesky), MODEL.md 2.5.
+// Workspace d (factored pivots) is resized once and reused, so repeated
+// solves of chains of one length allocate nothing. Returns false if a pivot
+// block is not positive definite.
 template <int B>
 bool solve_block_tridiagonal(const BlockTridiagonal<B> &W, std::vector<typename BlockTridiagonal<B>::Vec> &b,
-                             std::vector<Eigen::LLT<typename BlockTridiagonal<B>::Block>> &d)
+                             std::vector<SmallCholesky<B>> &d)
 {
   using Block = typename BlockTridiagonal<B>::Block;
   const int n = W.size();
   d.resize(n);
   // forward sweep: D_j = W_jj - L_j D_(j-1)^-1 L_j^T, b_j -= L_j D_(j-1)^-1 b_(j-1)
-  d[0].compute(W.diag[0]);
-  if (d[0].info() != Eigen::Success) return false;
+  if (!d[0].compute(W.diag[0])) return false;
   for (int j = 1; j < n; j++) {
-    const Block Lt = W.lower[j].transpose();
-    const Block S = d[j - 1].solve(Lt);    // D_(j-1)^-1 L_j^T
-    d[j].compute(W.diag[j] - W.lower[j] * S);
-    if (d[j].info() != Eigen::Success) return false;
+    const Block S = d[j - 1].solve(Block(W.lower[j].transpose()));    // D_(j-1)^-1 L_j^T
+    if (!d[j].compute(W.diag[j] - W.lower[j].lazyProduct(S))) return false;
     b[j] -= W.lower[j] * d[j - 1].solve(b[j - 1]);
   }
   // back substitution: x_j = D_j^-1 (b_j - L_(j+1)^T x_(j+1))
-  b[n - 1] = d[n - 1].solve(b[n - 1]);
-  for (int j = n - 2; j >= 0; j--) b[j] = d[j].solve(b[j] - W.lower[j + 1].transpose() * b[j + 1]);
+  d[n - 1].solve_in_place(b[n - 1]);
+  for (int j = n - 2; j >= 0; j--) {
+    b[j] -= W.lower[j + 1].transpose() * b[j + 1];
+    d[j].solve_in_place(b[j]);
+  }
   return true;
 }
 

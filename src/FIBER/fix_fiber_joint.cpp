@@ -271,7 +271,7 @@ void FixFiberJoint::check_topology()
   // loops and broken chains are found by walking every chain once
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; i++)
-    if (prev[i] || next[i]) walk_chain(i);
+    if (prev[i] || next[i]) walk_chain(i, prev, next);
 }
 
 /* the rest rotation q_prev^* q of every joint: from the configuration where
@@ -309,9 +309,8 @@ void FixFiberJoint::set_rest_rotations()
    unwrapped frame (closest image of each neighbour), into 'chain'
 ------------------------------------------------------------------------- */
 
-void FixFiberJoint::walk_chain(int i)
+void FixFiberJoint::walk_chain(int i, const tagint *prev, const tagint *next)
 {
-  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
   const tagint fib = atom->molecule[i];
   int cur = i, steps = 0;
   auto neighbour = [&](int from, tagint id) {
@@ -371,7 +370,7 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
 
   for (int i = 0; i < nlocal; i++) {
     if (done[i] || (!prev[i] && !next[i])) continue;
-    walk_chain(i);
+    walk_chain(i, prev, next);
     const int n = static_cast<int>(chain.size());
     links.resize(n);
     joints.resize(n - 1);

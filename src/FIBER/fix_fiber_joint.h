@@ -72,7 +72,7 @@ class FixFiberJoint : public Fix {
   void fiber_tables();
   void set_rest_rotations();
   double kappa_bend(int fiber, double l) const;
-  void walk_chain(int i);
+  void walk_chain(int i, const tagint *prev, const tagint *next);
 };
 
 }    // namespace LAMMPS_NS

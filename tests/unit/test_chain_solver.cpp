@@ -76,7 +76,7 @@ TEST(ChainSolver, BlockThomasSolvesTheSystem)
 {
   std::mt19937 rng(4);
   std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<Eigen::LLT<Eigen::Matrix3d>> work;
+  std::vector<SmallCholesky<3>> work;
   for (int n : {2, 5, 50}) {
     const auto seg = random_chain(n, rng);
     BlockTridiagonal<3> W;
@@ -101,6 +101,6 @@ TEST(ChainSolver, ReportsIndefinitePivot)
   W.diag[0] = Eigen::Matrix3d::Identity();
   W.diag[1] = -Eigen::Matrix3d::Identity();
   std::vector<Eigen::Vector3d> b(2, Eigen::Vector3d::Ones());
-  std::vector<Eigen::LLT<Eigen::Matrix3d>> work;
+  std::vector<SmallCholesky<3>> work;
   EXPECT_FALSE(solve_block_tridiagonal<3>(W, b, work));
 }
