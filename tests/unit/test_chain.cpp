@@ -7,6 +7,7 @@
 #include "fiber_hinge.h"
 #include "fiber_resistance.h"
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 #include <limits>
 #include <random>
@@ -202,4 +203,56 @@ TEST(Hinge, TorqueOfPureBendAndTwist)
     const Eigen::Vector3d axis_lab = bend * Eigen::Vector3d::UnitY();
     EXPECT_LT((-hinge_torque(bend, psi, kb, kt)).dot(axis_lab), 0.0);
   }
+}
+
+TEST(Chain, RelaxationRatesOfMODEL71)
+{
+  // Linearised rotation response of a straight 5-segment fiber (r_p 75,
+  // S_eff 0.05: kappa_b = 8 N^4 S_eff = 250, kappa_t = 0.67 kappa_b, units
+  // eta0 = gdot = l = 1) in zero flow, by central differences of the chain
+  // solve. MODEL.md 7.1 measured 3913 (twist) and 254 (bend) with the bounds
+  // 4 kappa mu_r: 4326 and 304. Twist is exact: mu_r_par kappa_t times the
+  // largest eigenvalue 2 + 2 cos(pi/5) of the path Laplacian.
+  const int n = 5;
+  const double re = 10.5, kb = 250.0, kt = 0.67 * kb, eps = 1e-7;
+  const AmbientFlow still;
+  const auto base = straight(n, Eigen::Vector3d::UnitZ(), re, Eigen::Vector3d::Zero());
+  const std::vector<ChainJoint> joints(n - 1, {Eigen::Quaterniond::Identity(), kb, kt});
+  ChainSolver solver;
+  auto omega_after = [&](int seg, int axis, double e) {
+    auto links = base;
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    a[axis] = 1.0;
+    links[seg].q = (Eigen::Quaterniond(Eigen::AngleAxisd(e, a)) * links[seg].q).normalized();
+    links[seg].p = links[seg].q * Eigen::Vector3d::UnitZ();
+    std::vector<Eigen::Vector3d> dx, Fc, Tc, v, w;
+    project_chain(links, dx);
+    for (int s = 0; s < n; s++) links[s].x += dx[s];
+    ChainDiagnostics d;
+    solver.solve(still, links, joints, HingeMode::Explicit, 1.0, Fc, Tc, d);
+    velocities(links, still, Fc, Tc, v, w);
+    return w;
+  };
+  // twist block (z rotations) and bend block (x rotations), N x N each
+  Eigen::MatrixXd At(n, n), Ab(n, n);
+  for (int j = 0; j < n; j++) {
+    const auto tp = omega_after(j, 2, eps), tm = omega_after(j, 2, -eps);
+    const auto bp = omega_after(j, 0, eps), bm = omega_after(j, 0, -eps);
+    for (int i = 0; i < n; i++) {
+      At(i, j) = (tp[i][2] - tm[i][2]) / (2 * eps);
+      Ab(i, j) = (bp[i][0] - bm[i][0]) / (2 * eps);
+    }
+  }
+  const Eigen::MatrixXd Mt = -At, Mb = -Ab;
+  const Eigen::VectorXd twist = Mt.eigenvalues().real(), bend = Mb.eigenvalues().real();
+  const double lt = twist.maxCoeff(), lb = bend.maxCoeff();
+  const auto m = segment_mobility(1.0, re, 1.0);
+  std::printf("[ rates ] twist %.1f (MODEL 3913, bound %.1f)  bend %.1f (MODEL 254, bound %.1f)\n", lt,
+              4 * kt * m.mu_r_par, lb, 4 * kb * m.mu_r_perp);
+  EXPECT_NEAR(lt, (2 + 2 * std::cos(M_PI / 5)) * kt * m.mu_r_par, 1e-4 * lt);
+  EXPECT_NEAR(lt, 3913, 0.5 * 1.0 + 3913 * 5e-4);    // MODEL's four printed digits
+  EXPECT_NEAR(lb, 254, 254 * 5e-3);
+  EXPECT_LT(lb, 4 * kb * m.mu_r_perp);
+  EXPECT_GT(twist.minCoeff(), -1e-6 * lt);    // no growing mode; one zero (rigid) mode
+  EXPECT_GT(bend.minCoeff(), -1e-6 * lt);
 }
