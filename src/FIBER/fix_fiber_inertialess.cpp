@@ -34,7 +34,7 @@ constexpr int NHIST = 9;
 /* ---------------------------------------------------------------------- */
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), re_mode(RE_FACTOR), re_value(0.7),
+    Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), scheme_given(false), re_mode(RE_FACTOR), re_value(0.7),
     history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0),
     joint(nullptr), deform(nullptr)
 {
@@ -52,6 +52,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, fmt::format("Fix fiber/inertialess eta0 = {} is not allowed; the "
                                       "fluid viscosity must be > 0", val));
     } else if (key == "scheme") {
+      scheme_given = true;
       if (strcmp(val, "euler") == 0) scheme = EULER;
       else if (strcmp(val, "ab2") == 0) scheme = AB2;
       else
@@ -135,6 +136,16 @@ void FixFiberInertialess::init()
       joint = static_cast<FixFiberJoint *>(modify->fix[j]);
     }
 
+  // default scheme: ab2, but euler when implicit hinges are in the solve
+  // (AB2 does not damp their stiff modes); an explicit ab2 is refused there
+  if (joint && joint->hinges_implicit() && !scheme_given && scheme == AB2) {
+    scheme = EULER;
+    history_valid = 0;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme euler, the default with the implicit "
+                          "hinges of fix fiber/joint\n", id);
+  }
+
   // Fixes run their setup in the order they were defined: a force fix defined
   // after this one adds its setup force only after our setup solve. The first
   // step then solves again before it moves anything.
@@ -216,6 +227,7 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
   const int nlocal = atom->nlocal;
   double vmax2 = 0.0, wmax2 = 0.0;
   Eigen::Vector3d vi, wi;
+  const bool ab2 = scheme == AB2 && history;
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -228,7 +240,7 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
     const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
     FiberNumerics::segment_velocity(flow, mobility(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
     const Eigen::Vector3d Ux = flow.velocity(xi), u = vi - Ux;
-    if (shift_history && history) {
+    if (shift_history && ab2) {
       double *h = history[i];
       // keep the previous relative velocity u = v - U(x) (at the previous
       // position x - dx_prev) and rotation rate for AB2
@@ -292,15 +304,16 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     resolve_first = 0;
   }
 
-  if (!history || !history_valid) {
+  const bool ab2 = scheme == AB2 && history;
+  if (!ab2 || !history_valid) {
     for (int i = 0; i < nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;
       for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
       FiberNumerics::quat_advance(quat[i], omega[i], dtv);
-      if (history)
+      if (ab2)
         for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
     }
-    history_valid = history != nullptr;
+    history_valid = ab2;
     history_dt = dtv;
     advance_box();
     return;
@@ -389,7 +402,7 @@ void FixFiberInertialess::restart(char *buf)
 {
   const double *list = reinterpret_cast<double *>(buf);
   // history is only meaningful if the restart was written with AB2 as well
-  history_valid = (history && static_cast<int>(list[0]) == AB2) ? static_cast<int>(list[1]) : 0;
+  history_valid = (history && scheme == AB2 && static_cast<int>(list[0]) == AB2) ? static_cast<int>(list[1]) : 0;
   history_dt = list[2];
 }
 

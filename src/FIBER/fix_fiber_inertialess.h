@@ -49,13 +49,14 @@ class FixFiberInertialess : public Fix {
   double viscosity() const { return eta0; }
   FiberNumerics::AmbientFlow current_flow() const;
   double aspect_ratio_of(double radius, double halflen) const;
-  bool scheme_is_ab2() const { return scheme == AB2; }
+  bool scheme_is_ab2() const { return scheme == AB2 && scheme_given; }
   // one-entry cache: segments of one geometry share their mobility
   const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
 
  private:
   double eta0;        // fluid viscosity
   int scheme;         // EULER or AB2
+  bool scheme_given;  // set by the user (else ab2, or euler with implicit hinges)
   int re_mode;        // RE_FACTOR: r_e = re_value l/b; RE_FIXED: r_e = re_value
   double re_value;
   double dtv;

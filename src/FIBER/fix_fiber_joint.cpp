@@ -103,6 +103,9 @@ FixFiberJoint::FixFiberJoint(LAMMPS *lmp, int narg, char **arg) :
   if (stiff_mode < 0) error->all(FLERR, "Fix fiber/joint needs a stiffness: seff, kappa, ei or rigid" + usage);
   if (stiff_mode == RIGID && !implicit)
     error->all(FLERR, "Fix fiber/joint rigid needs hinges implicit (rigid hinges have no explicit torque)");
+  if (stiff_mode == RIGID && shape_explicit)
+    error->all(FLERR, "Fix fiber/joint rigid keeps each joint as it is at the start of the run; a shape "
+                      "theta phi needs a finite stiffness (seff, kappa or ei)");
   if (!atom->molecular || !AtomVecFiberSeg::halflen_of(atom))
     error->all(FLERR, "Fix fiber/joint requires atom_style fiberseg");
 
@@ -168,9 +171,13 @@ void FixFiberJoint::build_topology()
       prev[i] = j;
       others++;
     }
-    if (others > 1 || n12 > 2)
+    if (n12 > 2)
       error->one(FLERR, fmt::format("Fix fiber/joint: segment {} is joined to {} segments; a fiber is "
                                     "an unbranched chain (at most one joint at each end)", id, n12));
+    if (others > 1)
+      error->one(FLERR, fmt::format("Fix fiber/joint: segment {} has joints from 2 segments and none to a "
+                                    "following one; each bond i -> j must point along the fiber (the + "
+                                    "end of i meets the - end of j)", id));
   }
 }
 
@@ -234,9 +241,16 @@ void FixFiberJoint::setup_run(FixFiberInertialess *integ)
   shear_rate = std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum());    // sqrt(2 E:E)
   if (stiff_mode == SEFF && !(shear_rate > 0.0))
     error->all(FLERR, "Fix fiber/joint seff needs the shear rate of a fix deform, and the box is not "
-                      "deforming; give the stiffness as kappa or ei instead");
+                      "deforming (no fix deform, or 'run 0', for which fix deform sets no rate); give the "
+                      "stiffness as kappa or ei instead");
   fiber_tables();
   check_topology();
+  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
+  for (int i = 0; i < atom->nlocal; i++)
+    if ((prev[i] || next[i]) && (!(atom->mask[i] & groupbit) || !(atom->mask[i] & integ->groupbit)))
+      error->one(FLERR, fmt::format("Fix fiber/joint: jointed segment {} is not in the group of fix {} "
+                                    "or of fix {}; both must hold every segment of every jointed fiber",
+                                    atom->tag[i], id, integ->id));
   set_rest_rotations();
 }
 
@@ -389,6 +403,10 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
         joints[s - 1] = {FiberNumerics::to_eigen(rest[c]), kb, twist_ratio * kb};
       }
     }
+    // joint gaps before the projection closes them (output 3)
+    gaps.resize(n - 1);
+    for (int s = 0; s + 1 < n; s++)
+      gaps[s] = ((links[s].x + links[s].l * links[s].p) - (links[s + 1].x - links[s + 1].l * links[s + 1].p)).norm();
     if (project) {
       FiberNumerics::project_chain(links, dx);
       for (int s = 0; s < n; s++) {
@@ -417,7 +435,7 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
         const auto &r = rep[s - 1];
         sum_th += r.dtheta;
         sum_ph += r.dphi;
-        max_gap = std::max(max_gap, r.gap);
+        max_gap = std::max(max_gap, gaps[s - 1]);
         max_res = std::max(max_res, r.residual);
         max_psi = std::max(max_psi, r.psi);
         njoint += 1.0;

@@ -61,6 +61,7 @@ class FixFiberJoint : public Fix {
   std::vector<FiberNumerics::ChainLink> links;
   std::vector<FiberNumerics::ChainJoint> joints;
   std::vector<Eigen::Vector3d> Fc, Tc, dx;
+  std::vector<double> gaps;
   FiberNumerics::ChainSolver solver;
 
   // diagnostics of the last solve (joints counted by the owner of their second segment)

@@ -77,7 +77,7 @@ JHEAD = "units lj\natom_style fiberseg\nbond_style zero\nread_data {data}\nbond_
 EULER = "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
 JOINT_CASES = [
     ("joint without integrator", "fix j all fiber/joint kappa 1\nrun 0\n", "needs fix fiber/inertialess"),
-    ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1\nfix j all fiber/joint kappa 1\nrun 0\n",
+    ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1 scheme ab2\nfix j all fiber/joint kappa 1\nrun 0\n",
      "hinges implicit needs fix fiber/inertialess scheme euler"),
     ("no stiffness", EULER + "fix j all fiber/joint twist 0.5\n", "needs a stiffness: seff, kappa, ei or rigid"),
     ("stiffness twice", EULER + "fix j all fiber/joint kappa 1 seff 2\n", "give the stiffness once"),
@@ -87,6 +87,9 @@ JOINT_CASES = [
     ("unknown hinges", EULER + "fix j all fiber/joint kappa 1 hinges soft\n", "hinges soft is unknown"),
     ("rigid explicit", EULER + "fix j all fiber/joint rigid hinges explicit\n", "rigid needs hinges implicit"),
     ("unknown joint keyword", EULER + "fix j all fiber/joint kappa 1 spring 3\n", "keyword spring is unknown"),
+    ("rigid with a shape", EULER + "fix j all fiber/joint rigid shape 0.3 0\n", "a shape theta phi needs a finite stiffness"),
+    ("joint fix on a subgroup", EULER + "group two id 1 2\nfix j two fiber/joint kappa 1\nrun 0\n",
+     "jointed segment 3 is not in the group of fix j"),
     ("seff without deform", EULER + "fix j all fiber/joint seff 0.05\nrun 0\n", "seff needs the shear rate"),
 ]
 
