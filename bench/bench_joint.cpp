@@ -74,8 +74,11 @@ Eigen::Vector3d axis(Instance &L)
 
 // period from three zero crossings of the axis' x component (start near the
 // gradient axis so that the first crossing comes early); also wall s/strain
-double period(const std::string &data, const char *scheme, const char *hinges, double dt, double T, double &wall)
+double period(const std::string &data, const char *scheme, const char *hinges, double dt, double T, double &wall,
+              double reff, double &drift)
 {
+  auto C = [reff](const Eigen::Vector3d &p) { return std::sqrt(p[0] * p[0] + reff * reff * p[2] * p[2]) / std::fabs(p[1]); };
+  drift = 0.0;
   Instance L;
   fiber_setup(L, data, scheme, hinges, dt);
   const int chunk = std::max(1, static_cast<int>(0.05 / dt));
@@ -83,11 +86,13 @@ double period(const std::string &data, const char *scheme, const char *hinges, d
   L.cmd("run " + std::to_string(chunk));
   double t = chunk * dt;
   Eigen::Vector3d prev = axis(L);
+  const double c0 = C(prev);
   const double t0 = now();
   while (cross.size() < 3 && t < 1.3 * T) {
     L.cmd("run " + std::to_string(chunk) + " pre no post no");
     t += chunk * dt;
     const Eigen::Vector3d p = axis(L);
+    drift = std::max(drift, std::fabs(C(p) / c0 - 1));
     if ((prev[0] < 0) != (p[0] < 0)) cross.push_back(t - chunk * dt * p[0] / (p[0] - prev[0]));
     prev = p;
   }
@@ -124,18 +129,20 @@ int main(int argc, char **argv)
                             Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(-0.15, 0.4, 0.9).normalized()),
                             {30, 30, 30}}});
   std::printf("# one fiber, N_seg 5, r_p 75, S_eff 0.05: period vs closed form T gdot = %.4f\n", T);
-  std::printf("%-6s %-9s %9s %12s %12s %16s\n", "scheme", "hinges", "dt*gdot", "T_sim", "rel.error", "wall s/strain");
+  std::printf("%-6s %-9s %9s %12s %12s %12s %16s\n", "scheme", "hinges", "dt*gdot", "T_sim", "rel.error", "C change",
+              "wall s/strain");
   struct Row {
     const char *scheme, *hinges;
     double dt;
   };
   std::vector<Row> rows = {{"euler", "implicit", 0.04}, {"euler", "implicit", 0.02}, {"euler", "implicit", 0.01},
-                           {"euler", "implicit", 0.005}, {"euler", "explicit", 4e-4}, {"ab2", "explicit", 2e-4}};
-  if (quick) rows = {{"euler", "implicit", 0.02}, {"euler", "implicit", 0.01}};
+                           {"euler", "implicit", 0.005}, {"heun", "implicit", 0.04},  {"heun", "implicit", 0.02},
+                           {"heun", "implicit", 0.01},   {"euler", "explicit", 4e-4}, {"ab2", "explicit", 2e-4}};
+  if (quick) rows = {{"euler", "implicit", 0.02}, {"heun", "implicit", 0.02}};
   for (const Row &r : rows) {
-    double wall;
-    const double Tm = period(one, r.scheme, r.hinges, r.dt, T, wall);
-    std::printf("%-6s %-9s %9.4g %12.4f %12.3e %16.4e\n", r.scheme, r.hinges, r.dt, Tm, Tm / T - 1, wall);
+    double wall, drift;
+    const double Tm = period(one, r.scheme, r.hinges, r.dt, T, wall, reff, drift);
+    std::printf("%-6s %-9s %9.4g %12.4f %12.3e %12.3e %16.4e\n", r.scheme, r.hinges, r.dt, Tm, Tm / T - 1, drift, wall);
   }
 
   // 200 fibers on a lattice (no contacts), random orientations
@@ -161,7 +168,10 @@ int main(int argc, char **argv)
                            "timestep 0.01\nfix flow all deform 1 xz erate 1.0 remap v\n";
   const int steps = quick ? 500 : 3000;
   double best[4] = {1e30, 1e30, 1e30, 1e30};
+  double heun = 1e30;
   for (int rep = 0; rep < 3; rep++) {
+    heun = std::min(heun, time_steps(base + "fix move all fiber/inertialess eta0 1.0 scheme heun\n"
+                                            "fix joint all fiber/joint seff 0.05 hinges implicit\n", steps));
     best[0] = std::min(best[0], time_steps(base + "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
                                                   "fix joint all fiber/joint seff 0.05 hinges implicit\n", steps));
     best[1] = std::min(best[1], time_steps(base + "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
@@ -174,6 +184,7 @@ int main(int argc, char **argv)
   }
   const double per = 1e9 / (1000.0 * steps);
   std::printf("\n# 200 fibers x 5 segments (1000 atoms), %d steps, whole loop, best of 3\n", steps);
+  std::printf("joints, implicit, heun  : %8.1f ns/segment-step (%.1f x nve/sphere)\n", heun * per, heun / best[3]);
   std::printf("joints, implicit hinges : %8.1f ns/segment-step (%.1f x nve/sphere)\n", best[0] * per, best[0] / best[3]);
   std::printf("joints, explicit hinges : %8.1f ns/segment-step (%.1f x nve/sphere)\n", best[1] * per, best[1] / best[3]);
   std::printf("no joints (free segs)   : %8.1f ns/segment-step (%.1f x nve/sphere)\n", best[2] * per, best[2] / best[3]);

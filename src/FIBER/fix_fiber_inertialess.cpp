@@ -36,10 +36,10 @@ constexpr int NHIST = 9;
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), scheme_given(false), re_mode(RE_FACTOR), re_value(0.7),
     history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0),
-    joint(nullptr), deform(nullptr)
+    joint(nullptr), deform(nullptr), start(nullptr), nmax_start(0)
 {
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
-                            "[scheme euler|ab2] [re_factor <f> | re <r_e>]";
+                            "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>]";
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -55,9 +55,11 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
       scheme_given = true;
       if (strcmp(val, "euler") == 0) scheme = EULER;
       else if (strcmp(val, "ab2") == 0) scheme = AB2;
+      else if (strcmp(val, "heun") == 0) scheme = HEUN;
       else
         error->all(FLERR, fmt::format("Fix fiber/inertialess scheme {} is unknown; allowed: "
-                                      "euler (1st order), ab2 (2nd order)", val));
+                                      "euler (1st order), ab2 (2nd order), heun (2nd order, two "
+                                      "solves per step)", val));
     } else if (key == "re_factor" || key == "re") {
       re_mode = key == "re" ? RE_FIXED : RE_FACTOR;
       re_value = utils::numeric(FLERR, val, false, lmp);
@@ -101,6 +103,7 @@ FixFiberInertialess::~FixFiberInertialess()
     atom->delete_callback(id, Atom::RESTART);
     memory->destroy(history);
   }
+  memory->destroy(start);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -136,13 +139,13 @@ void FixFiberInertialess::init()
       joint = static_cast<FixFiberJoint *>(modify->fix[j]);
     }
 
-  // default scheme: ab2, but euler when implicit hinges are in the solve
+  // default scheme: ab2, but heun when implicit hinges are in the solve
   // (AB2 does not damp their stiff modes); an explicit ab2 is refused there
   if (joint && joint->hinges_implicit() && !scheme_given && scheme == AB2) {
-    scheme = EULER;
+    scheme = HEUN;
     history_valid = 0;
     if (comm->me == 0)
-      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme euler, the default with the implicit "
+      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme heun, the default with the implicit "
                           "hinges of fix fiber/joint\n", id);
   }
 
@@ -303,6 +306,10 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     solve_velocities(false);
     resolve_first = 0;
   }
+  if (scheme == HEUN) {
+    heun_step();
+    return;
+  }
 
   const bool ab2 = scheme == AB2 && history;
   if (!ab2 || !history_valid) {
@@ -346,6 +353,56 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
    its own end_of_step then finds the box where it is. (fix nh likewise
    changes the box inside initial_integrate.)
 ------------------------------------------------------------------------- */
+
+/* ----------------------------------------------------------------------
+   Heun (explicit trapezoidal) step on the Lie group: predictor
+   y* = y_n + dt V_n, then y_(n+1) = y_n + dt/2 (V_n + V*), V* solved at y*
+   with the forces and torques of the last force evaluation (other styles'
+   forces are frozen over the step: 2nd order for flow, joints and hinges,
+   1st order in the external forces). With the linearly implicit hinges each
+   velocity is a damped (Rosenbrock-Euler) one, and the stiff modes decay by
+   1 - a + a^2/2 per step, a = lambda dt/(1 + lambda dt): stable for any dt.
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::heun_step()
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  if (atom->nmax > nmax_start) {
+    nmax_start = atom->nmax;
+    memory->grow(start, nmax_start, 13, "fiber/inertialess:start");
+  }
+  // predictor
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double *s0 = start[i];
+    for (int k = 0; k < 3; k++) {
+      s0[k] = x[i][k];
+      s0[3 + k] = v[i][k];
+      s0[6 + k] = omega[i][k];
+      x[i][k] += dtv * v[i][k];
+    }
+    for (int k = 0; k < 4; k++) s0[9 + k] = quat[i][k];
+    FiberNumerics::quat_advance(quat[i], omega[i], dtv);
+  }
+  advance_box();
+  comm->forward_comm();    // ghosts at the predicted state for the joint solve
+  solve_velocities(false);
+  // corrector from the start of the step
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double *s0 = start[i];
+    double wbar[3];
+    for (int k = 0; k < 3; k++) {
+      x[i][k] = s0[k] + 0.5 * dtv * (s0[3 + k] + v[i][k]);
+      wbar[k] = 0.5 * (s0[6 + k] + omega[i][k]);
+    }
+    for (int k = 0; k < 4; k++) quat[i][k] = s0[9 + k];
+    FiberNumerics::quat_advance(quat[i], wbar, dtv);
+  }
+}
 
 void FixFiberInertialess::advance_box()
 {
@@ -458,5 +515,6 @@ int FixFiberInertialess::maxsize_restart()
 
 double FixFiberInertialess::memory_usage()
 {
-  return history ? static_cast<double>(atom->nmax) * NHIST * sizeof(double) : 0.0;
+  return (history ? static_cast<double>(atom->nmax) * NHIST * sizeof(double) : 0.0) +
+      static_cast<double>(nmax_start) * 13 * sizeof(double);
 }

@@ -21,7 +21,7 @@ namespace LAMMPS_NS {
 
 class FixFiberInertialess : public Fix {
  public:
-  enum Scheme { EULER = 0, AB2 = 1 };
+  enum Scheme { EULER = 0, AB2 = 1, HEUN = 2 };
 
   FixFiberInertialess(class LAMMPS *, int, char **);
   ~FixFiberInertialess() override;
@@ -77,6 +77,10 @@ class FixFiberInertialess : public Fix {
   class FixFiberJoint *joint;    // constraint rows of the joints, if defined
   class Fix *deform;             // fix deform, whose box must follow our positions
   void advance_box();
+  // Heun: the state at the start of the step (owned atoms, grown to nmax)
+  double **start;
+  int nmax_start;
+  void heun_step();
   void solve_velocities(bool shift_history);
   void check_segments();
 };

@@ -298,3 +298,43 @@ TEST(Joint, StableOverTheStiffnessRange)
           for (int k = 0; k < 3; k++) ASSERT_TRUE(std::isfinite(L.lmp->atom->x[L.local(t)][k]));
       }
 }
+
+TEST(Joint, HeunIsSecondOrderWithImplicitHinges)
+{
+  // orbit constant C = sqrt(p_x^2 + r_eff^2 p_z^2)/|p_y| of a rigid 5-segment
+  // chain (r_p 75; implicit hinges of zero compliance) over one period: euler
+  // drifts O(dt), heun O(dt^2). (A flexible chain, e.g. S_eff 0.2, bends a
+  // little along the orbit and its C varies by ~4e-4 physically.)
+  const int n = 5;
+  const double rp = 75, re = 0.7 * rp / n;
+  const auto sr = FiberNumerics::spheroid_resistance(re);
+  const double reff = std::sqrt(re * re + 0.25 * (n * n - 1) * (re * re + 1) * sr.YA / sr.YC);
+  const double T = 2 * PI * (reff + 1 / reff);
+  auto C = [reff](const Eigen::Vector3d &p) { return std::sqrt(p[0] * p[0] + reff * reff * p[2] * p[2]) / std::fabs(p[1]); };
+  double drift[2][2];
+  const char *schemes[2] = {"euler", "heun"};
+  for (int sc = 0; sc < 2; sc++)
+    for (int h = 0; h < 2; h++) {
+      const double dt = h == 0 ? 0.04 : 0.02;
+      Lammps L;
+      setup_fibers(L, tmp("heun.data"), 60.0, {{n, 1.0, n / rp, 0.0, 0.0, tilted({0.6, 0.5, 0.62}), {30, 30, 30}}},
+                   "fiber/joint rigid", schemes[sc], dt, true);
+      const double c0 = C(fiber_axis(L, 1, n));
+      const int chunk = static_cast<int>(std::lround(0.2 / dt));
+      double worst = 0;
+      L.cmd("run " + std::to_string(chunk));
+      for (double t = chunk * dt; t < T; t += chunk * dt) {
+        L.cmd("run " + std::to_string(chunk) + " pre no post no");
+        worst = std::max(worst, std::fabs(C(fiber_axis(L, 1, n)) / c0 - 1));
+      }
+      drift[sc][h] = worst;
+    }
+  for (int sc = 0; sc < 2; sc++)
+    std::printf("[ order ] %-5s implicit hinges: C drift over one period %.3e (dt 0.04) %.3e (dt 0.02) ratio %.2f\n",
+                schemes[sc], drift[sc][0], drift[sc][1], drift[sc][0] / drift[sc][1]);
+  EXPECT_GT(drift[0][0] / drift[0][1], 1.6);
+  EXPECT_LT(drift[0][0] / drift[0][1], 2.5);
+  EXPECT_GT(drift[1][0] / drift[1][1], 3.2);
+  EXPECT_LT(drift[1][0] / drift[1][1], 5.0);
+  EXPECT_LT(drift[1][1], 0.05 * drift[0][1]);
+}
