@@ -139,8 +139,8 @@ void FixFiberJoint::init()
       integ = static_cast<FixFiberInertialess *>(modify->fix[i]);
   if (!integ) error->all(FLERR, "Fix fiber/joint needs fix fiber/inertialess (the joints are rows of its velocity solve)");
   if (implicit && integ->scheme_is_ab2())
-    error->all(FLERR, "Fix fiber/joint hinges implicit needs fix fiber/inertialess scheme euler: AB2 "
-                      "does not damp the stiff implicit hinge modes (use scheme euler, or hinges "
+    error->all(FLERR, "Fix fiber/joint hinges implicit needs fix fiber/inertialess scheme heun or euler: AB2 "
+                      "does not damp the stiff implicit hinge modes (use scheme heun or euler, or hinges "
                       "explicit with a time step below the hinge limit)");
   if (force->newton_bond == 0)
     error->all(FLERR, "Fix fiber/joint needs newton_bond on (the bond direction i -> j gives the "

@@ -78,7 +78,7 @@ EULER = "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
 JOINT_CASES = [
     ("joint without integrator", "fix j all fiber/joint kappa 1\nrun 0\n", "needs fix fiber/inertialess"),
     ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1 scheme ab2\nfix j all fiber/joint kappa 1\nrun 0\n",
-     "hinges implicit needs fix fiber/inertialess scheme euler"),
+     "hinges implicit needs fix fiber/inertialess scheme heun or euler"),
     ("no stiffness", EULER + "fix j all fiber/joint twist 0.5\n", "needs a stiffness: seff, kappa, ei or rigid"),
     ("stiffness twice", EULER + "fix j all fiber/joint kappa 1 seff 2\n", "give the stiffness once"),
     ("negative kappa", EULER + "fix j all fiber/joint kappa -1\n", "kappa = -1 is not allowed"),
