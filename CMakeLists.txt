@@ -23,7 +23,8 @@ include(LammpsSource)   # sets LAMMPS_SOURCE_DIR (matching Debian source, src/)
 add_library(fiber_numerics STATIC
   src/FIBER/fiber_resistance.cpp
   src/FIBER/fiber_flow.cpp
-  src/FIBER/fiber_chain.cpp)
+  src/FIBER/fiber_chain.cpp
+  src/FIBER/fiber_segment_contact.cpp)
 target_include_directories(fiber_numerics PUBLIC src/FIBER)
 target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 

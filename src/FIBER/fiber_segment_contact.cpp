@@ -28,9 +28,9 @@ SegmentContact segment_contact(const Eigen::Vector3d &ri, const Eigen::Vector3d 
     s_ex = clamp(beta * t_ex - d1, li);
   }
   // parallel: middle of the overlap of j's projection onto i's axis with i
-  // (s = beta t - d1 for t in [-lj, lj]); without overlap, the nearest ends
+  // (s = beta t - d1 for t in [-lj, lj]); without overlap, i's end nearest j
   const double lo = std::max(-li, -d1 - lj * std::fabs(beta)), hi = std::min(li, -d1 + lj * std::fabs(beta));
-  const double s_par = lo <= hi ? 0.5 * (lo + hi) : (hi < -li + 1e-300 || -d1 < 0 ? -li : li);
+  const double s_par = lo <= hi ? 0.5 * (lo + hi) : (-d1 > 0.0 ? li : -li);
   double s;
   if (D >= 2.0 * PARALLEL) s = s_ex;
   else if (D <= PARALLEL) s = s_par;
@@ -39,7 +39,6 @@ SegmentContact segment_contact(const Eigen::Vector3d &ri, const Eigen::Vector3d 
     s = w * s_ex + (1.0 - w) * s_par;
   }
   const double t = clamp(e1 + beta * s, lj);
-  if (D < 2.0 * PARALLEL) s = clamp(beta * t - d1, li) * (D <= PARALLEL ? 0.0 : 0.0) + s;    // keep s on i
 
   SegmentContact c;
   c.s = s;

@@ -5,6 +5,7 @@
 #define FIBER_SEGMENT_CONTACT_H
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace FiberNumerics {
 
