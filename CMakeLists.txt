@@ -33,6 +33,7 @@ add_library(fiber SHARED
   src/FIBER/atom_vec_fiberseg.cpp
   src/FIBER/fix_fiber_inertialess.cpp
   src/FIBER/fix_fiber_joint.cpp
+  src/FIBER/pair_fiber_friction.cpp
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/fiber_register.cpp)
 # the matching source tree first: it has the headers Debian does not install

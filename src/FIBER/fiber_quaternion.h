@@ -5,6 +5,7 @@
 #define FIBER_QUATERNION_H
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace FiberNumerics {

@@ -11,6 +11,7 @@
 #include "create_box.h"
 #include "fix_fiber_inertialess.h"
 #include "fix_fiber_joint.h"
+#include "pair_fiber_friction.h"
 #include "force.h"
 #include "input.h"
 #include "lammps.h"
@@ -25,6 +26,10 @@ using namespace LAMMPS_NS;
 namespace {
 
 template <class T> AtomVec *avec_creator(LAMMPS *lmp)
+{
+  return new T(lmp);
+}
+template <class T> Pair *pair_creator(LAMMPS *lmp)
 {
   return new T(lmp);
 }
@@ -48,6 +53,7 @@ void register_maps(LAMMPS *lmp)
   (*lmp->modify->fix_map)["fiber/inertialess"] = &fix_creator<FixFiberInertialess>;
   (*lmp->modify->fix_map)["fiber/joint"] = &fix_creator<FixFiberJoint>;
   (*lmp->modify->compute_map)["stress/slenderbody"] = &compute_creator<ComputeStressSlenderbody>;
+  (*lmp->force->pair_map)["fiber/friction"] = &pair_creator<PairFiberFriction>;
 }
 
 bool registered(LAMMPS *lmp)
@@ -123,6 +129,12 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   plugin.name = "fiber/joint";
   plugin.info = "FIBER fix fiber/joint (joints and hinges of flexible fibers)";
   plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberJoint>);
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "pair";
+  plugin.name = "fiber/friction";
+  plugin.info = "FIBER pair style fiber/friction (segment contacts, normal repulsion)";
+  plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(&pair_creator<PairFiberFriction>);
   (*reg)(&plugin, lmp);
 
   plugin.style = "compute";

@@ -10,6 +10,8 @@
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
+#include "force.h"
+#include "pair.h"
 
 #include <cmath>
 #include <cstdio>

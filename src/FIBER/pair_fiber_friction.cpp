@@ -1,0 +1,349 @@
+/* ----------------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+------------------------------------------------------------------------- */
+
+#include "pair_fiber_friction.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "comm.h"
+#include "error.h"
+#include "fiber_quaternion.h"
+#include "fiber_segment_contact.h"
+#include "fix_fiber_inertialess.h"
+#include "fmt/format.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+namespace {
+constexpr double MY_PI = 3.14159265358979323846;
+enum { CONSTANT = 0, SCALED = 1 };
+// default gap cutoff: a h_c = 20, force below e^-20 = 2e-9 of F (MODEL.md 2.6)
+constexpr double DEFAULT_AHC = 20.0;
+}    // namespace
+
+/* ---------------------------------------------------------------------- */
+
+PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
+    Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0)
+{
+  single_enable = 0;
+  restartinfo = 1;
+  writedata = 0;
+  nextra = 2;    // compute pair: number of contacts, sum of normal forces
+  pvector = new double[nextra];
+}
+
+PairFiberFriction::~PairFiberFriction()
+{
+  delete[] pvector;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(law);
+    memory->destroy(Fcoef);
+    memory->destroy(acoef);
+    memory->destroy(hcut);
+    memory->destroy(mu_s);
+    memory->destroy(mu_k);
+  }
+}
+
+void PairFiberFriction::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes;
+  memory->create(setflag, n + 1, n + 1, "pair:setflag");
+  for (int i = 1; i <= n; i++)
+    for (int j = i; j <= n; j++) setflag[i][j] = 0;
+  memory->create(cutsq, n + 1, n + 1, "pair:cutsq");
+  memory->create(law, n + 1, n + 1, "pair:law");
+  memory->create(Fcoef, n + 1, n + 1, "pair:F");
+  memory->create(acoef, n + 1, n + 1, "pair:a");
+  memory->create(hcut, n + 1, n + 1, "pair:hcut");
+  memory->create(mu_s, n + 1, n + 1, "pair:mu_s");
+  memory->create(mu_k, n + 1, n + 1, "pair:mu_k");
+}
+
+/* ----------------------------------------------------------------------
+   pair_style fiber/friction [cutoff h_c] [exclude none|fiber]
+------------------------------------------------------------------------- */
+
+void PairFiberFriction::settings(int narg, char **arg)
+{
+  const std::string usage = "; usage: pair_style fiber/friction [cutoff <h_c>] [exclude none|fiber]";
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) error->all(FLERR, "Pair style fiber/friction keyword " + key + " needs a value" + usage);
+    if (key == "cutoff") {
+      hcut_global = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(hcut_global > 0.0))
+        error->all(FLERR, fmt::format("Pair style fiber/friction cutoff = {} is not allowed; the gap "
+                                      "cutoff must be > 0", arg[iarg + 1]));
+    } else if (key == "exclude") {
+      if (strcmp(arg[iarg + 1], "none") == 0) exclude_fiber = 0;
+      else if (strcmp(arg[iarg + 1], "fiber") == 0) exclude_fiber = 1;
+      else
+        error->all(FLERR, fmt::format("Pair style fiber/friction exclude {} is unknown; allowed: none "
+                                      "(default: only joined segments are excluded), fiber", arg[iarg + 1]));
+    } else {
+      error->all(FLERR, "Pair style fiber/friction keyword " + key + " is unknown" + usage);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J F a [mu_s [mu_k]]
+   pair_coeff I J scaled F* a* [mu_s [mu_k]]   F = F* pi eta0 l b gdot, a = a* / b
+   (the paper's law, Switzer & Klingenberg 2003: scaled 900 20)
+------------------------------------------------------------------------- */
+
+void PairFiberFriction::coeff(int narg, char **arg)
+{
+  const std::string usage = "; usage: pair_coeff I J <F> <a> [mu_s [mu_k]] or pair_coeff I J scaled "
+                            "<F*> <a*> [mu_s [mu_k]]";
+  if (narg < 4) error->all(FLERR, "Incorrect args for pair coefficients of fiber/friction" + usage);
+  if (!allocated) allocate();
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+  int iarg = 2, mode = CONSTANT;
+  if (strcmp(arg[2], "scaled") == 0) {
+    mode = SCALED;
+    iarg = 3;
+  }
+  if (narg < iarg + 2 || narg > iarg + 4)
+    error->all(FLERR, "Incorrect args for pair coefficients of fiber/friction" + usage);
+  const double F = utils::numeric(FLERR, arg[iarg], false, lmp);
+  const double a = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+  const double ms = narg > iarg + 2 ? utils::numeric(FLERR, arg[iarg + 2], false, lmp) : 0.0;
+  const double mk = narg > iarg + 3 ? utils::numeric(FLERR, arg[iarg + 3], false, lmp) : 0.0;
+  if (!(F >= 0.0))
+    error->all(FLERR, fmt::format("Pair fiber/friction force coefficient {} is not allowed; it must be >= 0", arg[iarg]));
+  if (!(a > 0.0))
+    error->all(FLERR, fmt::format("Pair fiber/friction decay coefficient {} is not allowed; it must be > 0", arg[iarg + 1]));
+  if (!(ms >= 0.0) || !(mk >= 0.0) || mk > ms)
+    error->all(FLERR, fmt::format("Pair fiber/friction mu_s = {}, mu_k = {} are not allowed; need "
+                                  "0 <= mu_k <= mu_s", ms, mk));
+  if (ms > 0.0)
+    error->all(FLERR, "Pair fiber/friction: static friction (mu_s > 0) is not available in this "
+                      "version of FIBER; only the normal repulsion (mu_s = 0) is");
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++)
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      law[i][j] = mode;
+      Fcoef[i][j] = F;
+      acoef[i][j] = a;
+      mu_s[i][j] = ms;
+      mu_k[i][j] = mk;
+      setflag[i][j] = 1;
+      count++;
+    }
+  if (count == 0) error->all(FLERR, "Incorrect args for pair coefficients of fiber/friction" + usage);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairFiberFriction::init_style()
+{
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom);
+  if (!halflen) error->all(FLERR, "Pair style fiber/friction requires atom_style fiberseg");
+  if (force->special_lj[1] != 0.0 || force->special_lj[2] != 1.0 || force->special_lj[3] != 1.0)
+    error->all(FLERR, "Pair style fiber/friction needs special_bonds lj 0.0 1.0 1.0: joined segments "
+                      "(1-2) are excluded from contacts, all others interact");
+  neighbor->request(this, instance_me);
+
+  // the scaled law needs eta0 and the shear rate (MODEL.md 1.4): at setup()
+  scaled = false;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] && law[i][j] == SCALED) scaled = true;
+
+  // largest segment, for the neighbor cutoff on centre distances
+  double mine[2] = {0.0, 0.0};
+  for (int i = 0; i < atom->nlocal; i++) {
+    mine[0] = std::max(mine[0], halflen[i]);
+    mine[1] = std::max(mine[1], atom->radius[i]);
+  }
+  double all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  maxl = all[0];
+  maxb = all[1];
+}
+
+/* the rate of fix deform is set in its init(), after the pair styles' */
+
+void PairFiberFriction::setup()
+{
+  eta0 = gdot = 0.0;
+  if (!scaled) return;
+  for (int k = 0; k < modify->nfix; k++)
+    if (strcmp(modify->fix[k]->style, "fiber/inertialess") == 0) {
+      auto *integ = static_cast<FixFiberInertialess *>(modify->fix[k]);
+      eta0 = integ->viscosity();
+      const auto flow = integ->current_flow();
+      gdot = std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum());
+    }
+  if (!(eta0 > 0.0))
+    error->all(FLERR, "Pair fiber/friction 'scaled' coefficients need fix fiber/inertialess (eta0)");
+  if (!(gdot > 0.0))
+    error->all(FLERR, "Pair fiber/friction 'scaled' coefficients scale with the shear rate of fix "
+                      "deform, and the box is not deforming (or 'run 0'); give F and a instead");
+}
+
+/* gap cutoff of the type pair (scaled law: a = a* / b with the largest b) */
+
+double PairFiberFriction::gap_cutoff(int i, int j) const
+{
+  if (hcut_global > 0.0) return hcut_global;
+  const double a = law[i][j] == SCALED ? acoef[i][j] / std::max(maxb, 1e-300) : acoef[i][j];
+  return DEFAULT_AHC / a;
+}
+
+double PairFiberFriction::init_one(int i, int j)
+{
+  if (setflag[i][j] == 0)
+    error->all(FLERR, fmt::format("Pair fiber/friction: no pair_coeff for types {} {}", i, j));
+  hcut[i][j] = gap_cutoff(i, j);
+  law[j][i] = law[i][j];
+  Fcoef[j][i] = Fcoef[i][j];
+  acoef[j][i] = acoef[i][j];
+  mu_s[j][i] = mu_s[i][j];
+  mu_k[j][i] = mu_k[i][j];
+  hcut[j][i] = hcut[i][j];
+  // centres closer than l_i + l_j + b_i + b_j + h_c can be in contact
+  return 2.0 * (maxl + maxb) + hcut[i][j];
+}
+
+/* ----------------------------------------------------------------------
+   normal force on i from j: -F exp(-a h) n at the closest axis points,
+   torques (c - r) x F, equal and opposite on j (MODEL.md 1.4, 2.6)
+------------------------------------------------------------------------- */
+
+void PairFiberFriction::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  double **x = atom->x, **f = atom->f, **torque = atom->torque;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom), *radius = atom->radius;
+  const int *type = atom->type;
+  const tagint *mol = atom->molecule;
+  const int nlocal = atom->nlocal, newton_pair = force->newton_pair;
+  const int inum = list->inum;
+  const int *ilist = list->ilist, *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  double ncontact = 0.0, fsum = 0.0;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii], itype = type[i];
+    const Eigen::Map<const Eigen::Vector3d> ri(x[i]);
+    const Eigen::Vector3d pi = FiberNumerics::quat_axis(quat[i]);
+    const int *jlist = firstneigh[i];
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK, jtype = type[j];
+      if (exclude_fiber && mol[i] == mol[j]) continue;
+      const Eigen::Map<const Eigen::Vector3d> rj(x[j]);
+      const Eigen::Vector3d pj = FiberNumerics::quat_axis(quat[j]);
+      const FiberNumerics::SegmentContact c = FiberNumerics::segment_contact(ri, pi, halflen[i], rj, pj, halflen[j]);
+      const double h = c.d - radius[i] - radius[j];
+      if (h >= hcut[itype][jtype]) continue;
+      double F = Fcoef[itype][jtype], a = acoef[itype][jtype];
+      if (law[itype][jtype] == SCALED) {
+        const double l = 0.5 * (halflen[i] + halflen[j]), b = 0.5 * (radius[i] + radius[j]);
+        F *= MY_PI * eta0 * l * b * gdot;
+        a /= b;
+      }
+      const double fn = F * std::exp(-a * h);
+      const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
+      const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
+      for (int k = 0; k < 3; k++) {
+        f[i][k] += Fi[k];
+        torque[i][k] += Ti[k];
+      }
+      const double share = (j < nlocal || newton_pair) ? 1.0 : 0.5;
+      if (j < nlocal || newton_pair) {
+        const Eigen::Vector3d Tj = (c.t * pj).cross(-Fi);
+        for (int k = 0; k < 3; k++) {
+          f[j][k] -= Fi[k];
+          torque[j][k] += Tj[k];
+        }
+      }
+      ncontact += share;
+      fsum += share * fn;
+      if (evflag) {
+        // virial of the pair force along the centre-centre line of the contact
+        const Eigen::Vector3d del = (ri + c.s * pi) - (rj + c.t * pj);
+        const double fpair = del.squaredNorm() > 0.0 ? -fn / c.d : 0.0;    // F_i = fpair * del
+        ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, del[0], del[1], del[2]);
+      }
+    }
+  }
+  pvector[0] = ncontact;
+  pvector[1] = fsum;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairFiberFriction::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (setflag[i][j]) {
+        fwrite(&law[i][j], sizeof(int), 1, fp);
+        const double v[4] = {Fcoef[i][j], acoef[i][j], mu_s[i][j], mu_k[i][j]};
+        fwrite(v, sizeof(double), 4, fp);
+      }
+    }
+}
+
+void PairFiberFriction::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (setflag[i][j]) {
+        double v[4];
+        if (me == 0) {
+          utils::sfread(FLERR, &law[i][j], sizeof(int), 1, fp, nullptr, error);
+          utils::sfread(FLERR, v, sizeof(double), 4, fp, nullptr, error);
+        }
+        MPI_Bcast(&law[i][j], 1, MPI_INT, 0, world);
+        MPI_Bcast(v, 4, MPI_DOUBLE, 0, world);
+        Fcoef[i][j] = v[0];
+        acoef[i][j] = v[1];
+        mu_s[i][j] = v[2];
+        mu_k[i][j] = v[3];
+      }
+    }
+}
+
+void PairFiberFriction::write_restart_settings(FILE *fp)
+{
+  fwrite(&hcut_global, sizeof(double), 1, fp);
+  fwrite(&exclude_fiber, sizeof(int), 1, fp);
+}
+
+void PairFiberFriction::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) {
+    utils::sfread(FLERR, &hcut_global, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &exclude_fiber, sizeof(int), 1, fp, nullptr, error);
+  }
+  MPI_Bcast(&hcut_global, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&exclude_fiber, 1, MPI_INT, 0, world);
+}

@@ -1,0 +1,55 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+   pair_style fiber/friction: contacts between spherocylinder segments,
+   normal repulsion F exp(-a h) on the surface gap h (MODEL.md 1.4, 2.6).
+   Static friction (the constraint rows of MODEL.md 2.7, 7.5) is not part of
+   this version: mu_s must be 0.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(fiber/friction,PairFiberFriction);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_FIBER_FRICTION_H
+#define LMP_PAIR_FIBER_FRICTION_H
+
+#include "pair.h"
+
+namespace LAMMPS_NS {
+
+class PairFiberFriction : public Pair {
+ public:
+  PairFiberFriction(class LAMMPS *);
+  ~PairFiberFriction() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  void setup() override;
+  double init_one(int, int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+
+ private:
+  // per type pair: law (0 = constants F, a; 1 = scaled: F = Fs pi eta0 l b gdot,
+  // a = as / b with l, b of the two segments), coefficients, gap cutoff
+  int **law;
+  double **Fcoef, **acoef, **hcut, **mu_s, **mu_k;
+  double hcut_global;    // < 0: default 20/a (force below 2e-9 F)
+  int exclude_fiber;     // 1: no contacts between segments of one fiber
+  bool scaled;           // some type pair uses the scaled law
+  double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
+  double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff
+
+  void allocate();
+  double gap_cutoff(int i, int j) const;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// pair_style fiber/friction (normal repulsion): force law, force and torque
+// balance, newton on/off, the scaled law of the paper, and the equilibrium
+// gap of two segments pressed together.
+#include "lammps_fixture.h"
+
+#include "atom_vec_fiberseg.h"
+#include "fiber_quaternion.h"
+#include "fiber_segment_contact.h"
+
+#include <cstdlib>
+#include <gtest/gtest.h>
+
+using namespace FiberTest;
+
+namespace {
+const double PI = 3.14159265358979323846;
+std::string tmp(const std::string &name)
+{
+  const char *dir = std::getenv("FIBER_TEST_TMP");
+  return std::string(dir ? dir : ".") + "/" + name;
+}
+
+// two crossed segments: i along x at the origin region, j along dir, offset
+void two_segments(Lammps &L, const std::string &name, const Eigen::Vector3d &xj, const Eigen::Vector3d &pj,
+                  const std::string &newton, const std::string &coeff)
+{
+  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(pj[0], pj[1], pj[2]);
+  write_data(tmp(name), 20.0,
+             {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+              {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10 + xj[0], 10 + xj[1], 10 + xj[2]}});
+  L.cmds("units lj\nnewton " + newton + "\natom_style fiberseg\nread_data " + tmp(name) +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * " + coeff +
+         "\nfix move all fiber/inertialess eta0 1.0\nrun 0");
+}
+}    // namespace
+
+TEST(Pair, ForceLawAndBalance)
+{
+  const double F = 50.0, a = 200.0, b = 0.1;
+  for (const char *newton : {"on", "off"}) {
+    // j along y, centre shifted along i by 0.3 and along j by -0.2, gap 0.02 in z
+    const double d = 2 * b + 0.02;
+    Lammps L;
+    two_segments(L, "pair.data", {0.3, 0.2, d}, {0, 1, 0}, newton, "50.0 200.0");
+    auto *atom = L.lmp->atom;
+    const int i = L.local(1), j = L.local(2);
+    const double fn = F * std::exp(-a * 0.02);
+    EXPECT_NEAR(atom->f[i][2], -fn, 1e-12 * fn) << newton;
+    EXPECT_NEAR(atom->f[j][2], fn, 1e-12 * fn) << newton;
+    EXPECT_NEAR(atom->f[i][0], 0.0, 1e-12);
+    // contact at s = 0.3 on i, t = -0.2 on j: torques s p_i x F_i, t p_j x F_j
+    const Eigen::Vector3d Ti = Eigen::Vector3d(0.3, 0, 0).cross(Eigen::Vector3d(0, 0, -fn));
+    const Eigen::Vector3d Tj = Eigen::Vector3d(0, -0.2, 0).cross(Eigen::Vector3d(0, 0, fn));
+    for (int k = 0; k < 3; k++) {
+      EXPECT_NEAR(atom->torque[i][k], Ti[k], 1e-12 * fn) << newton;
+      EXPECT_NEAR(atom->torque[j][k], Tj[k], 1e-12 * fn) << newton;
+    }
+    // total torque about the origin vanishes: forces act along the contact line
+    const Eigen::Vector3d xi(atom->x[i]), xj(atom->x[j]);
+    const Eigen::Vector3d tot = Eigen::Vector3d(atom->torque[i]) + Eigen::Vector3d(atom->torque[j]) +
+        xi.cross(Eigen::Vector3d(atom->f[i])) + xj.cross(Eigen::Vector3d(atom->f[j]));
+    EXPECT_LT(tot.norm(), 1e-11 * fn);
+    EXPECT_NEAR(L.lmp->force->pair->pvector[0], 1.0, 1e-15);
+  }
+}
+
+TEST(Pair, ScaledLawOfThePaper)
+{
+  // F = 900 pi eta0 l b gdot, a = 20 / b (MODEL.md 1.4); gdot from fix deform
+  Lammps L;
+  const auto q = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+  write_data(tmp("scaled.data"), 20.0, {{1, 1, 0.1, 1.0, q[0], q[1], q[2], q[3], 10, 10, 10},
+                                        {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.21}});
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("scaled.data") +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * scaled 900 20"
+         "\nfix flow all deform 1 xz erate 0.5 remap v\nfix move all fiber/inertialess eta0 2.0\nrun 1");
+  // after one step: the force on j from the exact closest points of the axes
+  auto *atom = L.lmp->atom;
+  const int i = L.local(1), j = L.local(2);
+  double **qq = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
+  const auto c = FiberNumerics::segment_contact(Eigen::Vector3d(atom->x[i]), FiberNumerics::quat_axis(qq[i]), 1.0,
+                                                Eigen::Vector3d(atom->x[j]), FiberNumerics::quat_axis(qq[j]), 1.0);
+  const double Fs = 900 * PI * 2.0 * 1.0 * 0.1 * 0.5, a = 20 / 0.1;
+  const double fn = Fs * std::exp(-a * (c.d - 0.2));
+  EXPECT_NEAR(Eigen::Vector3d(atom->f[j]).norm(), fn, 1e-12 * fn);
+  EXPECT_GT(Eigen::Vector3d(atom->f[j]).dot(c.n), 0.0);    // j is pushed away from i
+}
+
+TEST(Pair, PressedSegmentsSettleAtTheForceBalanceGap)
+{
+  // two crossed segments pushed together by fix addforce: the inertialess
+  // steady state has F exp(-a h) = f_push, h = ln(F / f_push) / a
+  const double F = 50.0, a = 200.0, push = 0.5;
+  Lammps L;
+  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+  write_data(tmp("press.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+                                       {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.4}});
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("press.data") +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
+         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
+         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ntimestep 0.002\nrun 20000");
+  auto *atom = L.lmp->atom;
+  const double gap = atom->x[L.local(2)][2] - atom->x[L.local(1)][2] - 0.2;
+  const double expect = std::log(F / push) / a;
+  std::printf("[ press ] gap %.10f  force balance %.10f\n", gap, expect);
+  EXPECT_NEAR(gap, expect, 1e-9);
+  EXPECT_LT(std::fabs(atom->f[L.local(1)][2] + atom->f[L.local(2)][2]), 1e-12);
+}
