@@ -12,7 +12,9 @@
 #include "fiber_quaternion.h"
 #include "fix_fiber_inertialess.h"
 #include "fmt/format.h"
+#include "force.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 
 #include <Eigen/Core>
@@ -33,7 +35,7 @@ int axis_index(char c)
 /* ---------------------------------------------------------------------- */
 
 ComputeStressSlenderbody::ComputeStressSlenderbody(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr),
+    Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr), contacts(nullptr),
     maxmol(0), multi_segment(false)
 {
   const std::string usage = "; usage: compute ID group stress/slenderbody [rp <r_p>] "
@@ -62,7 +64,7 @@ ComputeStressSlenderbody::ComputeStressSlenderbody(LAMMPS *lmp, int narg, char *
     }
   }
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = 14;
   extvector = 0;
   timeflag = 1;
   vector = new double[size_vector];
@@ -81,6 +83,7 @@ void ComputeStressSlenderbody::init()
   if (!integrator)
     error->all(FLERR, "Compute stress/slenderbody needs fix fiber/inertialess (it takes the "
                       "viscosity eta0 from it)");
+  contacts = force->pair_match("fiber/friction", 1, 0);
   fiber_geometry();
 }
 
@@ -187,7 +190,9 @@ void ComputeStressSlenderbody::relative_position(int i, double *d) const
        pdot = (omega - Omega) x p, the rotation relative to the fluid (5.2)
    (b) 4 pi eta0 l / ln 2r_p [v dr + dr v], v = (1 - pp/2)(U(r) - rdot),
        dr = r - r_c (minimum image within the fiber; zero for one-segment fibers)
-   vector: xx yy zz xy xz yz, eta_sp = sigma_fg/(eta0 Gamma_fg), N1 = sigma_ff - sigma_gg
+   (c) contacts, below
+   vector: 1-6 xx yy zz xy xz yz of the total, 7 eta_sp = sigma_fg/(eta0 Gamma_fg),
+   8 N1 = sigma_ff - sigma_gg, 9-14 xx..yz of the contact part (c) alone
 ------------------------------------------------------------------------- */
 
 void ComputeStressSlenderbody::compute_vector()
@@ -228,11 +233,42 @@ void ComputeStressSlenderbody::compute_vector()
       S += (4.0 * MY_PI * eta0 * l * il) * (vv * dr.transpose() + dr * vv.transpose());
     }
   }
-  double local[6] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2)};
-  MPI_Allreduce(local, vector, 6, MPI_DOUBLE, MPI_SUM, world);
+  // (c) contacts (MODEL.md 5.4): -1/V sum over contacts r_ab F_ab with r_ab
+  // between the fiber centroids = pair virial sum (x_i - x_j) F_ij minus
+  // sum_i dr_i F_i^contact (dr_i = x_i - r_c, zero for one-segment fibers)
+  double local[12] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2), 0, 0, 0, 0, 0, 0};
+  if (contacts) {
+    int dim;
+    const double *W = static_cast<double *>(contacts->extract("contact_virial", dim));
+    double **fc = static_cast<double **>(contacts->extract("fcontact", dim));
+    Eigen::Matrix3d C;
+    C << W[0], W[3], W[4], W[3], W[1], W[5], W[4], W[5], W[2];
+    if (multi_segment && fc) {
+      for (int i = 0; i < nlocal; i++) {
+        if (!(mask[i] & groupbit)) continue;
+        const tagint m = molecule[i];
+        if (m <= 0 || m > maxmol) continue;
+        relative_position(i, xu);
+        const Eigen::Vector3d dr(xu[0] - centroid[3 * m], xu[1] - centroid[3 * m + 1], xu[2] - centroid[3 * m + 2]);
+        const Eigen::Map<const Eigen::Vector3d> Fi(fc[i]);
+        C -= 0.5 * (dr * Fi.transpose() + Fi * dr.transpose());
+      }
+    }
+    C = -C;
+    const double c6[6] = {C(0, 0), C(1, 1), C(2, 2), C(0, 1), C(0, 2), C(1, 2)};
+    for (int k = 0; k < 6; k++) {
+      local[k] += c6[k];
+      local[6 + k] = c6[k];
+    }
+  }
+  double global[12];
+  MPI_Allreduce(local, global, 12, MPI_DOUBLE, MPI_SUM, world);
   const double volume = domain->dimension == 3 ? domain->xprd * domain->yprd * domain->zprd
                                                 : domain->xprd * domain->yprd;
-  for (int k = 0; k < 6; k++) vector[k] /= volume;
+  for (int k = 0; k < 6; k++) {
+    vector[k] = global[k] / volume;
+    vector[8 + k] = global[6 + k] / volume;
+  }
 
   auto component = [this](int a, int b) {
     if (a == b) return vector[a];

@@ -30,6 +30,7 @@ class ComputeStressSlenderbody : public Compute {
   double rp_fixed;        // > 0: fiber aspect ratio given by the user
   int flow_dir, grad_dir; // shear plane for eta_sp and N1 (default x flow, z gradient)
   class FixFiberInertialess *integrator;
+  class Pair *contacts;    // pair_style fiber/friction, if defined: term (c)
 
   // per fiber (index = molecule ID), identical on all ranks; geometry is static
   tagint maxmol;

@@ -34,8 +34,11 @@ constexpr double DEFAULT_AHC = 20.0;
 
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
-    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0)
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
+    fcontact(nullptr), nmax_contact(0)
 {
+  for (double &w : contact_virial) w = 0.0;
+  comm_reverse = 3;
   single_enable = 0;
   restartinfo = 1;
   writedata = 0;
@@ -46,6 +49,7 @@ PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
 PairFiberFriction::~PairFiberFriction()
 {
   delete[] pvector;
+  memory->destroy(fcontact);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -242,6 +246,13 @@ void PairFiberFriction::compute(int eflag, int vflag)
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
   double ncontact = 0.0, fsum = 0.0;
+  if (atom->nmax > nmax_contact) {
+    nmax_contact = atom->nmax;
+    memory->grow(fcontact, nmax_contact, 3, "pair:fcontact");
+  }
+  const int nall = nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
+  double W[6] = {0, 0, 0, 0, 0, 0};
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii], itype = type[i];
@@ -268,6 +279,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
       for (int k = 0; k < 3; k++) {
         f[i][k] += Fi[k];
         torque[i][k] += Ti[k];
+        fcontact[i][k] += Fi[k];
       }
       const double share = (j < nlocal || newton_pair) ? 1.0 : 0.5;
       if (j < nlocal || newton_pair) {
@@ -275,8 +287,17 @@ void PairFiberFriction::compute(int eflag, int vflag)
         for (int k = 0; k < 3; k++) {
           f[j][k] -= Fi[k];
           torque[j][k] += Tj[k];
+          fcontact[j][k] -= Fi[k];
         }
       }
+      // contact virial (x_i - x_j) F_ij, j the image of the neighbor list
+      const Eigen::Vector3d rij = ri - rj;
+      W[0] += share * rij[0] * Fi[0];
+      W[1] += share * rij[1] * Fi[1];
+      W[2] += share * rij[2] * Fi[2];
+      W[3] += share * 0.5 * (rij[0] * Fi[1] + rij[1] * Fi[0]);
+      W[4] += share * 0.5 * (rij[0] * Fi[2] + rij[2] * Fi[0]);
+      W[5] += share * 0.5 * (rij[1] * Fi[2] + rij[2] * Fi[1]);
       ncontact += share;
       fsum += share * fn;
       if (evflag) {
@@ -289,6 +310,41 @@ void PairFiberFriction::compute(int eflag, int vflag)
   }
   pvector[0] = ncontact;
   pvector[1] = fsum;
+  for (int k = 0; k < 6; k++) contact_virial[k] = W[k];
+  if (newton_pair) comm->reverse_comm_pair(this);
+}
+
+/* the contact force of ghosts goes to their owners */
+
+int PairFiberFriction::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 3; k++) buf[m++] = fcontact[i][k];
+  return m;
+}
+
+void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) fcontact[list[i]][k] += buf[m++];
+}
+
+/* for compute stress/slenderbody: "contact_virial" (6, this rank's share),
+   "fcontact" (per atom, 3) */
+
+void *PairFiberFriction::extract(const char *name, int &dim)
+{
+  if (strcmp(name, "contact_virial") == 0) {
+    dim = 1;
+    return contact_virial;
+  }
+  if (strcmp(name, "fcontact") == 0) {
+    dim = 2;
+    return fcontact;
+  }
+  return nullptr;
 }
 
 /* ---------------------------------------------------------------------- */

@@ -29,6 +29,9 @@ class PairFiberFriction : public Pair {
   void init_style() override;
   void setup() override;
   double init_one(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+  void *extract(const char *, int &) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -44,6 +47,13 @@ class PairFiberFriction : public Pair {
   bool scaled;           // some type pair uses the scaled law
   double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff
+
+  // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
+  // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and
+  // the contact force on every atom (after reverse communication)
+  double contact_virial[6];
+  double **fcontact;
+  int nmax_contact;
 
   void allocate();
   double gap_cutoff(int i, int j) const;

@@ -107,3 +107,28 @@ TEST(Pair, PressedSegmentsSettleAtTheForceBalanceGap)
   EXPECT_NEAR(gap, expect, 1e-9);
   EXPECT_LT(std::fabs(atom->f[L.local(1)][2] + atom->f[L.local(2)][2]), 1e-12);
 }
+
+TEST(Pair, ContactStressOfPressedSegments)
+{
+  // MODEL.md 5.4 term (c): sigma^c = -1/V sum r_ab F_ab; two one-segment
+  // fibers pressed together along z with force f at centre distance d:
+  // sigma_zz = -d f / V, all other components zero
+  const double push = 0.5;
+  Lammps L;
+  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+  write_data(tmp("cstress.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+                                         {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.4}});
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("cstress.data") +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
+         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
+         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ntimestep 0.002\ncompute sig all stress/slenderbody"
+         "\nrun 20000");
+  auto *atom = L.lmp->atom;
+  const double d = atom->x[L.local(2)][2] - atom->x[L.local(1)][2];
+  auto *c = L.compute("sig");
+  c->compute_vector();
+  const double expect = -d * push / 8000.0;
+  EXPECT_NEAR(c->vector[8 + 2], expect, 1e-9 * std::fabs(expect));
+  EXPECT_NEAR(c->vector[2], expect, 1e-9 * std::fabs(expect));    // at rest: no hydrodynamic part
+  for (int k : {0, 1, 3, 4, 5}) EXPECT_NEAR(c->vector[8 + k], 0.0, 1e-12 * std::fabs(expect));
+}

@@ -52,7 +52,25 @@ CASES = [
     ("compute keyword", None, FIX + "compute s all stress/slenderbody bar 1\n", "keyword bar is unknown"),
 ]
 
+PAIR = "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
+CASES += [
+    ("pair cutoff", None, "pair_style fiber/friction cutoff -1\n", "cutoff = -1 is not allowed"),
+    ("pair exclude", None, "pair_style fiber/friction exclude all\n", "exclude all is unknown"),
+    ("pair keyword", None, "pair_style fiber/friction range 2\n", "keyword range is unknown"),
+    ("pair_coeff args", None, PAIR + "pair_coeff * * 1.0\n", "Incorrect args for pair coefficients of fiber/friction"),
+    ("negative F", None, PAIR + "pair_coeff * * -1 20\n", "force coefficient -1 is not allowed"),
+    ("zero decay", None, PAIR + "pair_coeff * * 1 0\n", "decay coefficient 0 is not allowed"),
+    ("mu_k above mu_s", None, PAIR + "pair_coeff * * 1 20 0 0.5\n", "need 0 <= mu_k <= mu_s"),
+    ("static friction", None, PAIR + "pair_coeff * * 1 20 5\n", "static friction (mu_s > 0) is not available"),
+    ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",
+     "needs special_bonds lj 0.0 1.0 1.0"),
+    ("scaled law without shear", None, PAIR + "pair_coeff * * scaled 900 20\n" + FIX + "run 0\n",
+     "the box is not deforming"),
+]
+
 WRONG_STYLE = [
+    ("pair on atom_style atomic", "pair_style fiber/friction\npair_coeff * * 1 20\nrun 0\n",
+     "requires atom_style fiberseg"),
     ("fix on atom_style atomic", "fix move all fiber/inertialess eta0 1\nrun 0\n", "requires atom_style fiberseg"),
     ("compute on atom_style atomic", "compute s all stress/slenderbody\nthermo_style custom c_s[1]\nrun 0\n",
      "requires atom_style fiberseg"),

@@ -49,6 +49,13 @@ run {steps}
 """
 
 
+CONTACTS = SCRIPT.replace("comm_modify cutoff 2.5\n", "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
+                          "pair_coeff * * 1.0 20.0\ncompute P all pair fiber/friction\n").replace(
+    "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8]",
+    "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8] c_sig[13] c_P[1]").replace(
+    "run 3000", "run 1500")
+
+
 def write_fibers(path):
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     env = dict(os.environ, PYTHONPATH=os.path.join(repo, "python"))
@@ -108,6 +115,9 @@ def main():
     base = tempfile.mkdtemp(prefix="fiber_mpi_")
     out = run_scene(res, base, "rods", SCRIPT, lambda d: write_rods(os.path.join(d, "rods.data"), 60, 12.0, 0.05, 1.0, seed=7))
     compare(res, "rods", out, 12.0)
+    out = run_scene(res, base, "contacts", CONTACTS,
+                    lambda d: write_rods(os.path.join(d, "rods.data"), 120, 8.0, 0.05, 1.0, seed=3))
+    compare(res, "contacts", out, 8.0)
     data = os.path.join(base, "fibers.data")
     write_fibers(data)
     for scheme, hinges in (("euler", "implicit"), ("ab2", "explicit")):
