@@ -8,3 +8,8 @@ add_executable(bench_joint bench_joint.cpp)
 target_include_directories(bench_joint PRIVATE ${CMAKE_SOURCE_DIR}/tests/lammps)
 target_link_libraries(bench_joint PRIVATE fiber)
 set_target_properties(bench_joint PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+
+add_executable(bench_pair bench_pair.cpp)
+target_compile_definitions(bench_pair PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
+target_link_libraries(bench_pair PRIVATE fiber)
+set_target_properties(bench_pair PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
