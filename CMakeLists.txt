@@ -35,6 +35,7 @@ add_library(fiber SHARED
   src/FIBER/fix_fiber_joint.cpp
   src/FIBER/pair_fiber_friction.cpp
   src/FIBER/compute_stress_slenderbody.cpp
+  src/FIBER/compute_fiber_contact_atom.cpp
   src/FIBER/fiber_register.cpp)
 # the matching source tree first: it has the headers Debian does not install
 target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include "atom.h"
 #include "atom_vec_fiberseg.h"
 #include "command.h"
+#include "compute_fiber_contact_atom.h"
 #include "compute_stress_slenderbody.h"
 #include "create_box.h"
 #include "fix_fiber_inertialess.h"
@@ -54,6 +55,7 @@ void register_maps(LAMMPS *lmp)
   (*lmp->modify->fix_map)["fiber/joint"] = &fix_creator<FixFiberJoint>;
   (*lmp->modify->compute_map)["stress/slenderbody"] = &compute_creator<ComputeStressSlenderbody>;
   (*lmp->force->pair_map)["fiber/friction"] = &pair_creator<PairFiberFriction>;
+  (*lmp->modify->compute_map)["fiber/contact/atom"] = &compute_creator<ComputeFiberContactAtom>;
 }
 
 bool registered(LAMMPS *lmp)
@@ -142,6 +144,11 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   plugin.info = "FIBER compute stress/slenderbody (slender-body particle stress)";
   plugin.creator.v2 =
       reinterpret_cast<lammpsplugin_factory2 *>(&compute_creator<ComputeStressSlenderbody>);
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "fiber/contact/atom";
+  plugin.info = "FIBER compute fiber/contact/atom (contacts and contact force per segment)";
+  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&compute_creator<ComputeFiberContactAtom>);
   (*reg)(&plugin, lmp);
 
   plugin.style = "command";

@@ -38,7 +38,7 @@ PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     fcontact(nullptr), nmax_contact(0)
 {
   for (double &w : contact_virial) w = 0.0;
-  comm_reverse = 3;
+  comm_reverse = 4;
   single_enable = 0;
   restartinfo = 1;
   writedata = 0;
@@ -248,10 +248,10 @@ void PairFiberFriction::compute(int eflag, int vflag)
   double ncontact = 0.0, fsum = 0.0;
   if (atom->nmax > nmax_contact) {
     nmax_contact = atom->nmax;
-    memory->grow(fcontact, nmax_contact, 3, "pair:fcontact");
+    memory->grow(fcontact, nmax_contact, 4, "pair:fcontact");
   }
   const int nall = nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = 0.0;
+  for (int i = 0; i < nall; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = fcontact[i][3] = 0.0;
   double W[6] = {0, 0, 0, 0, 0, 0};
 
   for (int ii = 0; ii < inum; ii++) {
@@ -300,6 +300,8 @@ void PairFiberFriction::compute(int eflag, int vflag)
       W[5] += share * 0.5 * (rij[1] * Fi[2] + rij[2] * Fi[1]);
       ncontact += share;
       fsum += share * fn;
+      fcontact[i][3] += 1.0;
+      if (j < nlocal || newton_pair) fcontact[j][3] += 1.0;
       if (evflag) {
         // virial of the pair force along the centre-centre line of the contact
         const Eigen::Vector3d del = (ri + c.s * pi) - (rj + c.t * pj);
@@ -320,7 +322,7 @@ int PairFiberFriction::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   for (int i = first; i < first + n; i++)
-    for (int k = 0; k < 3; k++) buf[m++] = fcontact[i][k];
+    for (int k = 0; k < 4; k++) buf[m++] = fcontact[i][k];
   return m;
 }
 
@@ -328,11 +330,12 @@ void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
   for (int i = 0; i < n; i++)
-    for (int k = 0; k < 3; k++) fcontact[list[i]][k] += buf[m++];
+    for (int k = 0; k < 4; k++) fcontact[list[i]][k] += buf[m++];
 }
 
-/* for compute stress/slenderbody: "contact_virial" (6, this rank's share),
-   "fcontact" (per atom, 3) */
+/* for compute stress/slenderbody and compute fiber/contact/atom:
+   "contact_virial" (6, this rank's share), "fcontact" (per atom: contact
+   force 0-2 and number of contacts 3, of the last force evaluation) */
 
 void *PairFiberFriction::extract(const char *name, int &dim)
 {

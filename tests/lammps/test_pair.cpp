@@ -122,7 +122,7 @@ TEST(Pair, ContactStressOfPressedSegments)
          "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
          "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
          "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ntimestep 0.002\ncompute sig all stress/slenderbody"
-         "\nrun 20000");
+         "\ncompute ca all fiber/contact/atom\nrun 20000");
   auto *atom = L.lmp->atom;
   const double d = atom->x[L.local(2)][2] - atom->x[L.local(1)][2];
   auto *c = L.compute("sig");
@@ -131,4 +131,11 @@ TEST(Pair, ContactStressOfPressedSegments)
   EXPECT_NEAR(c->vector[8 + 2], expect, 1e-9 * std::fabs(expect));
   EXPECT_NEAR(c->vector[2], expect, 1e-9 * std::fabs(expect));    // at rest: no hydrodynamic part
   for (int k : {0, 1, 3, 4, 5}) EXPECT_NEAR(c->vector[8 + k], 0.0, 1e-12 * std::fabs(expect));
+  // per segment: one contact each, the contact force balancing the push
+  auto *ca = L.compute("ca");
+  ca->compute_peratom();
+  EXPECT_EQ(ca->array_atom[L.local(1)][0], 1.0);
+  EXPECT_EQ(ca->array_atom[L.local(2)][0], 1.0);
+  EXPECT_NEAR(ca->array_atom[L.local(1)][3], -push, 1e-9);
+  EXPECT_NEAR(ca->array_atom[L.local(2)][3], push, 1e-9);
 }

@@ -64,6 +64,9 @@ CASES += [
     ("static friction", None, PAIR + "pair_coeff * * 1 20 5\n", "static friction (mu_s > 0) is not available"),
     ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",
      "needs special_bonds lj 0.0 1.0 1.0"),
+    ("contact/atom without the pair", None, "compute c all fiber/contact/atom\n" + FIX + "run 0\n",
+     "needs pair_style fiber/friction"),
+    ("contact/atom arguments", None, "compute c all fiber/contact/atom 3\n", "takes no arguments"),
     ("scaled law without shear", None, PAIR + "pair_coeff * * scaled 900 20\n" + FIX + "run 0\n",
      "the box is not deforming"),
 ]
