@@ -6,6 +6,8 @@
 // 2. Cost per segment-step on 10^4 segments next to stock fix nve/sphere on
 //    10^4 atoms, measured in the same run (ratio printed).
 // Usage: bench_inertialess [quick]
+#include "bench_common.h"
+
 #include "atom.h"
 #include "atom_vec_fiberseg.h"
 #include "fiber_quaternion.h"
@@ -25,28 +27,11 @@
 #include <vector>
 
 using namespace LAMMPS_NS;
+using FiberBench::Instance;
+using FiberBench::time_steps;
 
 namespace {
 const double PI = 3.14159265358979323846;
-
-struct Instance {
-  LAMMPS *lmp;
-  Instance()
-  {
-    const char *args[] = {"bench", "-log", "none", "-screen", "none", "-nocite"};
-    lmp = new LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
-    fiber_register_styles(lmp);
-  }
-  ~Instance() { delete lmp; }
-  void cmd(const std::string &s) { lmp->input->one(s); }
-};
-
-double seconds(const std::function<void()> &f)
-{
-  const auto t0 = std::chrono::steady_clock::now();
-  f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // n segments (or spheres) at random positions and orientations in a cube
 void write_data(const std::string &path, int n, double box, double radius, bool fiber)
@@ -110,18 +95,6 @@ double jeffery_period(const char *scheme, double dt, double re, const std::strin
   return nc >= 3 ? 2 * (last - first) / (nc - 1) : -1;
 }
 
-// wall time of 'steps' steps of the given set-up; returns seconds
-double time_run(const std::string &setup, int steps)
-{
-  Instance L;
-  size_t a = 0, b;
-  while ((b = setup.find('\n', a)) != std::string::npos) {
-    L.cmd(setup.substr(a, b - a));
-    a = b + 1;
-  }
-  L.cmd("run 10");    // warm-up, includes set-up
-  return seconds([&] { L.cmd("run " + std::to_string(steps) + " pre no post no"); });
-}
 }    // namespace
 
 int main(int argc, char **argv)
@@ -149,7 +122,7 @@ int main(int argc, char **argv)
       double drift;
       const double Tm = jeffery_period(scheme, dt, re, dir + "/bench_one.data", drift);
       const int steps = static_cast<int>(std::lround(10.0 / dt));    // 10 strain units
-      const double wall = time_run("units lj\natom_style fiberseg\nread_data " + dir +
+      const double wall = time_steps("units lj\natom_style fiberseg\nread_data " + dir +
                                        "/bench_1000.data\ntimestep " + std::to_string(dt) +
                                        "\nfix flow all deform 1 xz erate 1.0 remap v\n"
                                        "fix move all fiber/inertialess eta0 1.0 scheme " + scheme + "\n",
@@ -165,13 +138,13 @@ int main(int argc, char **argv)
   const std::string common = "units lj\nneighbor 0.3 bin\nneigh_modify every 20 delay 0 check yes\ntimestep 0.001\n";
   double best[3] = {1e30, 1e30, 1e30};
   for (int rep = 0; rep < 3; rep++) {    // interleaved repeats, best of 3 (shared machine)
-    best[0] = std::min(best[0], time_run(common + "atom_style fiberseg\nread_data " + dir +
+    best[0] = std::min(best[0], time_steps(common + "atom_style fiberseg\nread_data " + dir +
                                              "/bench_seg.data\nfix flow all deform 1 xz erate 1.0 remap v\n"
                                              "fix move all fiber/inertialess eta0 1.0 scheme ab2\n", steps));
-    best[1] = std::min(best[1], time_run(common + "atom_style fiberseg\nread_data " + dir +
+    best[1] = std::min(best[1], time_steps(common + "atom_style fiberseg\nread_data " + dir +
                                              "/bench_seg.data\nfix flow all deform 1 xz erate 1.0 remap v\n"
                                              "fix move all fiber/inertialess eta0 1.0 scheme euler\n", steps));
-    best[2] = std::min(best[2], time_run(common + "atom_style sphere\nread_data " + dir +
+    best[2] = std::min(best[2], time_steps(common + "atom_style sphere\nread_data " + dir +
                                              "/bench_sph.data\nfix flow all deform 1 xz erate 1.0 remap v\n"
                                              "fix move all nve/sphere\n", steps));
   }

@@ -8,6 +8,8 @@
 // 2. Cost per segment-step of 200 such fibers (no contacts) against stock
 //    fix nve/sphere on as many atoms, in the same run.
 // Usage: bench_joint [quick]
+#include "bench_common.h"
+
 #include "atom.h"
 #include "atom_vec_fiberseg.h"
 #include "domain.h"
@@ -28,27 +30,12 @@
 #include <string>
 
 using namespace LAMMPS_NS;
+using FiberBench::Instance;
+using FiberBench::now;
+using FiberBench::time_steps;
 
 namespace {
 const double PI = 3.14159265358979323846;
-
-struct Instance {
-  LAMMPS *lmp;
-  Instance()
-  {
-    const char *args[] = {"bench", "-log", "none", "-screen", "none", "-nocite"};
-    lmp = new LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
-    fiber_register_styles(lmp);
-  }
-  ~Instance() { delete lmp; }
-  void cmd(const std::string &s) { lmp->input->one(s); }
-  int local(int tag) { return lmp->atom->map(tag); }
-};
-
-double now()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 void fiber_setup(Instance &L, const std::string &data, const char *scheme, const char *hinges, double dt)
 {
@@ -100,19 +87,6 @@ double period(const std::string &data, const char *scheme, const char *hinges, d
   return cross.size() == 3 ? cross[2] - cross[0] : -1.0;
 }
 
-double time_steps(const std::string &setup, int steps)
-{
-  Instance L;
-  size_t a = 0, b;
-  while ((b = setup.find('\n', a)) != std::string::npos) {
-    L.cmd(setup.substr(a, b - a));
-    a = b + 1;
-  }
-  L.cmd("run 10");
-  const double t0 = now();
-  L.cmd("run " + std::to_string(steps) + " pre no post no");
-  return now() - t0;
-}
 }    // namespace
 
 int main(int argc, char **argv)

@@ -6,6 +6,7 @@
 // neighbours, in the same run. Needs the Python builder (python3 -m
 // lammps_fiber.build) to write the suspension.
 // Usage: bench_pair [quick]
+#include "bench_common.h"
 #include "fiber_register.h"
 #include "input.h"
 #include "lammps.h"
@@ -21,32 +22,8 @@
 #include <string>
 
 using namespace LAMMPS_NS;
-
-namespace {
-struct Instance {
-  LAMMPS *lmp;
-  Instance()
-  {
-    const char *args[] = {"bench", "-log", "none", "-screen", "none", "-nocite"};
-    lmp = new LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
-    fiber_register_styles(lmp);
-  }
-  ~Instance() { delete lmp; }
-  void cmds(const std::string &block)
-  {
-    size_t a = 0, b;
-    while ((b = block.find('\n', a)) != std::string::npos) {
-      lmp->input->one(block.substr(a, b - a));
-      a = b + 1;
-    }
-  }
-};
-
-double now()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}    // namespace
+using FiberBench::Instance;
+using FiberBench::now;
 
 int main(int argc, char **argv)
 {

@@ -14,6 +14,7 @@
 #include "pair.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -22,6 +23,15 @@
 #include <vector>
 
 namespace FiberTest {
+
+const double PI = 3.14159265358979323846;
+
+// scratch file path: FIBER_TEST_TMP (ctest sets it to the build's tests/tmp)
+inline std::string tmp(const std::string &name)
+{
+  const char *dir = std::getenv("FIBER_TEST_TMP");
+  return std::string(dir ? dir : ".") + "/" + name;
+}
 
 class Lammps {
  public:

@@ -14,12 +14,6 @@
 using namespace FiberTest;
 
 namespace {
-std::string tmp(const std::string &name)
-{
-  const char *dir = std::getenv("FIBER_TEST_TMP");
-  return std::string(dir ? dir : ".") + "/" + name;
-}
-
 void setup_three(Lammps &L, const std::string &data)
 {
   std::vector<std::vector<double>> atoms;

@@ -15,14 +15,6 @@
 using namespace FiberTest;
 
 namespace {
-const double PI = 3.14159265358979323846;
-
-std::string tmp(const std::string &name)
-{
-  const char *dir = std::getenv("FIBER_TEST_TMP");
-  return std::string(dir ? dir : ".") + "/" + name;
-}
-
 Eigen::Vector3d axis_of(Lammps &L, int tag)
 {
   const int i = L.local(tag);

@@ -16,13 +16,6 @@
 using namespace FiberTest;
 
 namespace {
-const double PI = 3.14159265358979323846;
-std::string tmp(const std::string &name)
-{
-  const char *dir = std::getenv("FIBER_TEST_TMP");
-  return std::string(dir ? dir : ".") + "/" + name;
-}
-
 Eigen::Quaterniond tilted(const Eigen::Vector3d &p)
 {
   return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p.normalized());

@@ -14,13 +14,6 @@
 using namespace FiberTest;
 
 namespace {
-const double PI = 3.14159265358979323846;
-std::string tmp(const std::string &name)
-{
-  const char *dir = std::getenv("FIBER_TEST_TMP");
-  return std::string(dir ? dir : ".") + "/" + name;
-}
-
 // two crossed segments: i along x at the origin region, j along dir, offset
 void two_segments(Lammps &L, const std::string &name, const Eigen::Vector3d &xj, const Eigen::Vector3d &pj,
                   const std::string &newton, const std::string &coeff)

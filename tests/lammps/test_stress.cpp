@@ -14,13 +14,6 @@
 using namespace FiberTest;
 
 namespace {
-const double PI = 3.14159265358979323846;
-std::string tmp(const std::string &name)
-{
-  const char *dir = std::getenv("FIBER_TEST_TMP");
-  return std::string(dir ? dir : ".") + "/" + name;
-}
-
 // time average over whole orbits of p_x^2 p_z^2 for an orbit in the shear
 // plane, by quadrature of Jeffery's angular speed: with chi the angle from
 // the flow axis, dt = dchi (r^2+1)/(r^2 sin^2 + cos^2) (MODEL.md 3.3)
