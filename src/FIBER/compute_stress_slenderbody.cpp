@@ -84,6 +84,9 @@ void ComputeStressSlenderbody::init()
     error->all(FLERR, "Compute stress/slenderbody needs fix fiber/inertialess (it takes the "
                       "viscosity eta0 from it)");
   contacts = force->pair_match("fiber/friction", 1, 0);
+  if (contacts && groupbit != 1)
+    error->all(FLERR, "Compute stress/slenderbody with pair_style fiber/friction needs group all: its "
+                      "contact part (term c) covers every contact");
   fiber_geometry();
 }
 

@@ -41,6 +41,7 @@ PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
   comm_reverse = 4;
   single_enable = 0;
   restartinfo = 1;
+  no_virial_fdotr_compute = 1;    // forces act at contact points: tally per pair
   writedata = 0;
   nextra = 2;    // compute pair: number of contacts, sum of normal forces
   pvector = new double[nextra];
@@ -260,6 +261,9 @@ void PairFiberFriction::compute(int eflag, int vflag)
     const Eigen::Vector3d pi = FiberNumerics::quat_axis(quat[i]);
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
+      // joined segments (1-2) never touch, whatever the special factors
+      // kept them in the list for (e.g. a non-zero coul factor)
+      if (sbmask(jlist[jj]) == 1) continue;
       const int j = jlist[jj] & NEIGHMASK, jtype = type[j];
       if (exclude_fiber && mol[i] == mol[j]) continue;
       const Eigen::Map<const Eigen::Vector3d> rj(x[j]);
@@ -302,12 +306,8 @@ void PairFiberFriction::compute(int eflag, int vflag)
       fsum += share * fn;
       fcontact[i][3] += 1.0;
       if (j < nlocal || newton_pair) fcontact[j][3] += 1.0;
-      if (evflag) {
-        // virial of the pair force along the centre-centre line of the contact
-        const Eigen::Vector3d del = (ri + c.s * pi) - (rj + c.t * pj);
-        const double fpair = del.squaredNorm() > 0.0 ? -fn / c.d : 0.0;    // F_i = fpair * del
-        ev_tally(i, j, nlocal, newton_pair, 0.0, 0.0, fpair, del[0], del[1], del[2]);
-      }
+      // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
+      if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, Fi[0], Fi[1], Fi[2], rij[0], rij[1], rij[2]);
     }
   }
   pvector[0] = ncontact;

@@ -2,6 +2,7 @@
 // pair_style fiber/friction (normal repulsion): force law, force and torque
 // balance, newton on/off, the scaled law of the paper, and the equilibrium
 // gap of two segments pressed together.
+#include "fiber_data.h"
 #include "lammps_fixture.h"
 
 #include "atom_vec_fiberseg.h"
@@ -124,6 +125,13 @@ TEST(Pair, ContactStressOfPressedSegments)
   EXPECT_NEAR(c->vector[8 + 2], expect, 1e-9 * std::fabs(expect));
   EXPECT_NEAR(c->vector[2], expect, 1e-9 * std::fabs(expect));    // at rest: no hydrodynamic part
   for (int k : {0, 1, 3, 4, 5}) EXPECT_NEAR(c->vector[8 + k], 0.0, 1e-12 * std::fabs(expect));
+  // the pair virial (compute pressure) has the same contact sum: P = -sigma_zz/3 for z
+  L.cmd("compute pv all pressure NULL pair");
+  L.cmd("thermo_style custom step c_pv");
+  L.cmd("run 1");
+  auto *pv = L.compute("pv");
+  const double p = pv->compute_scalar();
+  EXPECT_NEAR(p, d * push / (3 * 8000.0), 1e-6 * d * push / 8000.0);
   // per segment: one contact each, the contact force balancing the push
   auto *ca = L.compute("ca");
   ca->compute_peratom();
@@ -131,4 +139,18 @@ TEST(Pair, ContactStressOfPressedSegments)
   EXPECT_EQ(ca->array_atom[L.local(2)][0], 1.0);
   EXPECT_NEAR(ca->array_atom[L.local(1)][3], -push, 1e-9);
   EXPECT_NEAR(ca->array_atom[L.local(2)][3], push, 1e-9);
+}
+
+TEST(Pair, JoinedSegmentsNeverTouch)
+{
+  // a non-zero coul 1-2 factor keeps joined pairs in the neighbor list; the
+  // joint still excludes them (their ends overlap by construction)
+  Lammps L;
+  write_fibers(tmp("joined.data"), 20.0,
+               {{3, 1.0, 0.1, 0.2, 0.0, Eigen::Quaterniond::Identity(), {10, 10, 10}}});
+  L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp("joined.data") +
+         "\nbond_coeff *\nspecial_bonds lj 0.0 1.0 1.0 coul 1.0 1.0 1.0\npair_style fiber/friction\n"
+         "pair_coeff * * 1.0 20.0\nfix move all fiber/inertialess eta0 1.0\nrun 0");
+  EXPECT_EQ(L.lmp->force->pair->pvector[0], 0.0);
+  for (int t = 1; t <= 3; t++) EXPECT_EQ(Eigen::Vector3d(L.lmp->atom->f[L.local(t)]).norm(), 0.0);
 }

@@ -64,6 +64,8 @@ CASES += [
     ("static friction", None, PAIR + "pair_coeff * * 1 20 5\n", "static friction (mu_s > 0) is not available"),
     ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",
      "needs special_bonds lj 0.0 1.0 1.0"),
+    ("stress on a subgroup with contacts", None, PAIR + "pair_coeff * * 1 20\n" + FIX +
+     "group g id 1\ncompute s g stress/slenderbody\nrun 0\n", "needs group all"),
     ("contact/atom without the pair", None, "compute c all fiber/contact/atom\n" + FIX + "run 0\n",
      "needs pair_style fiber/friction"),
     ("contact/atom arguments", None, "compute c all fiber/contact/atom 3\n", "takes no arguments"),
