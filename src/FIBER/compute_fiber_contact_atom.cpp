@@ -18,7 +18,7 @@ ComputeFiberContactAtom::ComputeFiberContactAtom(LAMMPS *lmp, int narg, char **a
 {
   if (narg != 3) error->all(FLERR, "Compute fiber/contact/atom takes no arguments; usage: compute ID group fiber/contact/atom");
   peratom_flag = 1;
-  size_peratom_cols = 4;    // contacts, fx fy fz of the contact forces
+  size_peratom_cols = 5;    // contacts, fx fy fz of the contact forces, stiffness rate * dt
 }
 
 ComputeFiberContactAtom::~ComputeFiberContactAtom()
@@ -37,7 +37,7 @@ void ComputeFiberContactAtom::compute_peratom()
   invoked_peratom = update->ntimestep;
   if (atom->nmax > nmax) {
     nmax = atom->nmax;
-    memory->grow(values, nmax, 4, "fiber/contact/atom:values");
+    memory->grow(values, nmax, 5, "fiber/contact/atom:values");
     array_atom = values;
   }
   int dim;
@@ -47,10 +47,11 @@ void ComputeFiberContactAtom::compute_peratom()
     const bool in = (mask[i] & groupbit) && fc;
     values[i][0] = in ? fc[i][3] : 0.0;
     for (int k = 0; k < 3; k++) values[i][1 + k] = in ? fc[i][k] : 0.0;
+    values[i][4] = in ? fc[i][4] : 0.0;
   }
 }
 
 double ComputeFiberContactAtom::memory_usage()
 {
-  return 4.0 * nmax * sizeof(double);
+  return 5.0 * nmax * sizeof(double);
 }

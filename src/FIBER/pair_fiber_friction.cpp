@@ -17,6 +17,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "update.h"
 
 #include <cmath>
 #include <cstring>
@@ -35,10 +36,10 @@ constexpr double DEFAULT_AHC = 20.0;
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
     mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
-    fcontact(nullptr), nmax_contact(0)
+    integrator(nullptr), fcontact(nullptr), nmax_contact(0)
 {
   for (double &w : contact_virial) w = 0.0;
-  comm_reverse = 4;
+  comm_reverse = 5;
   single_enable = 0;
   restartinfo = 1;
   no_virial_fdotr_compute = 1;    // forces act at contact points: tally per pair
@@ -190,6 +191,10 @@ void PairFiberFriction::init_style()
 void PairFiberFriction::setup()
 {
   eta0 = gdot = 0.0;
+  integrator = nullptr;
+  for (int k = 0; k < modify->nfix; k++)
+    if (strcmp(modify->fix[k]->style, "fiber/inertialess") == 0)
+      integrator = static_cast<FixFiberInertialess *>(modify->fix[k]);
   if (!scaled) return;
   for (int k = 0; k < modify->nfix; k++)
     if (strcmp(modify->fix[k]->style, "fiber/inertialess") == 0) {
@@ -249,10 +254,11 @@ void PairFiberFriction::compute(int eflag, int vflag)
   double ncontact = 0.0, fsum = 0.0;
   if (atom->nmax > nmax_contact) {
     nmax_contact = atom->nmax;
-    memory->grow(fcontact, nmax_contact, 4, "pair:fcontact");
+    memory->grow(fcontact, nmax_contact, 5, "pair:fcontact");
   }
   const int nall = nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++) fcontact[i][0] = fcontact[i][1] = fcontact[i][2] = fcontact[i][3] = 0.0;
+  for (int i = 0; i < nall; i++)
+    for (int k = 0; k < 5; k++) fcontact[i][k] = 0.0;
   double W[6] = {0, 0, 0, 0, 0, 0};
 
   for (int ii = 0; ii < inum; ii++) {
@@ -304,6 +310,22 @@ void PairFiberFriction::compute(int eflag, int vflag)
       W[5] += share * 0.5 * (rij[1] * Fi[2] + rij[2] * Fi[1]);
       ncontact += share;
       fsum += share * fn;
+      // relaxation rate of the gap, a F e^(-a h) m_n with the relative normal
+      // mobility m_n of the two segments at the contact (MODEL.md 7.1): an
+      // explicit step needs rate * dt < 2 (euler, heun), < 1 (ab2)
+      if (integrator) {
+        const auto &mi = integrator->mobility(radius[i], halflen[i]);
+        double mn = mi.mu_t_perp + (mi.mu_t_par - mi.mu_t_perp) * std::pow(pi.dot(c.n), 2);
+        Eigen::Vector3d lev = (c.s * pi).cross(c.n);
+        mn += mi.mu_r_perp * lev.squaredNorm();
+        const auto &mj = integrator->mobility(radius[j], halflen[j]);
+        mn += mj.mu_t_perp + (mj.mu_t_par - mj.mu_t_perp) * std::pow(pj.dot(c.n), 2);
+        lev = (c.t * pj).cross(c.n);
+        mn += mj.mu_r_perp * lev.squaredNorm();
+        const double rate_dt = a * fn * mn * update->dt;
+        fcontact[i][4] = std::max(fcontact[i][4], rate_dt);
+        if (j < nlocal || newton_pair) fcontact[j][4] = std::max(fcontact[j][4], rate_dt);
+      }
       fcontact[i][3] += 1.0;
       if (j < nlocal || newton_pair) fcontact[j][3] += 1.0;
       // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
@@ -312,6 +334,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
   }
   pvector[0] = ncontact;
   pvector[1] = fsum;
+
   for (int k = 0; k < 6; k++) contact_virial[k] = W[k];
   if (newton_pair) comm->reverse_comm_pair(this);
 }
@@ -322,20 +345,24 @@ int PairFiberFriction::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
   for (int i = first; i < first + n; i++)
-    for (int k = 0; k < 4; k++) buf[m++] = fcontact[i][k];
+    for (int k = 0; k < 5; k++) buf[m++] = fcontact[i][k];
   return m;
 }
 
 void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
 {
   int m = 0;
-  for (int i = 0; i < n; i++)
-    for (int k = 0; k < 4; k++) fcontact[list[i]][k] += buf[m++];
+  for (int i = 0; i < n; i++) {
+    double *fc = fcontact[list[i]];
+    for (int k = 0; k < 4; k++) fc[k] += buf[m++];
+    fc[4] = std::max(fc[4], buf[m++]);    // a maximum, not a sum
+  }
 }
 
 /* for compute stress/slenderbody and compute fiber/contact/atom:
    "contact_virial" (6, this rank's share), "fcontact" (per atom: contact
-   force 0-2 and number of contacts 3, of the last force evaluation) */
+   force 0-2, number of contacts 3, largest gap relaxation rate times dt 4,
+   of the last force evaluation) */
 
 void *PairFiberFriction::extract(const char *name, int &dim)
 {

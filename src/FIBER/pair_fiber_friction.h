@@ -47,6 +47,7 @@ class PairFiberFriction : public Pair {
   bool scaled;           // some type pair uses the scaled law
   double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff
+  class FixFiberInertialess *integrator;    // for the mobilities in the stiffness estimate
 
   // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
   // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and

@@ -7,6 +7,7 @@
 
 #include "atom_vec_fiberseg.h"
 #include "fiber_quaternion.h"
+#include "fiber_resistance.h"
 #include "fiber_segment_contact.h"
 
 #include <cstdlib>
@@ -153,4 +154,40 @@ TEST(Pair, JoinedSegmentsNeverTouch)
          "pair_coeff * * 1.0 20.0\nfix move all fiber/inertialess eta0 1.0\nrun 0");
   EXPECT_EQ(L.lmp->force->pair->pvector[0], 0.0);
   for (int t = 1; t <= 3; t++) EXPECT_EQ(Eigen::Vector3d(L.lmp->atom->f[L.local(t)]).norm(), 0.0);
+}
+
+TEST(Pair, StiffnessDiagnosticPredictsTheStepLimit)
+{
+  // column 5 of compute fiber/contact/atom: a F e^(-a h) m_n dt, the gap's
+  // relaxation rate times dt (MODEL.md 7.1). For two crossed segments touching
+  // at their centres m_n = 2 mu_t_perp. Euler relaxes for rate dt < 2 and
+  // oscillates without decay above.
+  const double a = 200.0, push = 0.5;
+  const auto m = FiberNumerics::segment_mobility(1.0, 0.7 * 1.0 / 0.1, 1.0);
+  const double rate = a * push * 2 * m.mu_t_perp;
+  for (double rdt : {1.5, 2.5}) {
+    Lammps L;
+    const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+    const double gap0 = std::log(50.0 / push) / a;
+    write_data(tmp("stiff.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+                                         {2, 2 - 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.2 + gap0 + 1e-4}});
+    char dtline[64];
+    std::snprintf(dtline, sizeof(dtline), "timestep %.17g", rdt / rate);
+    L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("stiff.data") + "\n" + dtline +
+           "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
+           "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
+           "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ncompute ca all fiber/contact/atom"
+           "\nrun 0");
+    auto *atom = L.lmp->atom;
+    auto *ca = L.compute("ca");
+    ca->compute_peratom();
+    const double reported = ca->array_atom[L.local(1)][4];    // at the start, gap 1e-4 above balance
+    L.cmd("run 400");
+    const double gap = atom->x[L.local(2)][2] - atom->x[L.local(1)][2] - 0.2;
+    std::printf("[ stiffness ] rate dt set %.2f, reported %.4f, gap error after 400 steps %.2e\n", rdt, reported,
+                gap - gap0);
+    EXPECT_NEAR(reported, rdt * std::exp(-a * 1e-4), 1e-6 * rdt);
+    if (rdt < 2) EXPECT_LT(std::fabs(gap - gap0), 1e-10);
+    else EXPECT_GT(std::fabs(gap - gap0), 1e-5);
+  }
 }
