@@ -178,6 +178,43 @@ void ComputeStressSlenderbody::fiber_centroids()
   MPI_Allreduce(centroid_local.data(), centroid.data(), n3, MPI_DOUBLE, MPI_SUM, world);
 }
 
+/* dr_i = x_i - r_c of local atom i. Jointed fibers (fix fiber/joint has set
+   prev/next, and the communication cutoff holds whole fibers): the centroid
+   of the chain of closest images around i, exact in any box. Otherwise the
+   minimum-image centroid of fiber_centroids() (fibers shorter than half the
+   box along each axis). */
+
+void ComputeStressSlenderbody::offset_from_centroid(int i, Eigen::Vector3d &dr) const
+{
+  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
+  double **x = atom->x;
+  if (prev && (prev[i] || next[i])) {
+    int cur = i;
+    for (int guard = 0; prev[cur] && guard <= count[atom->molecule[i]]; guard++) {
+      const int j = atom->map(prev[cur]);
+      if (j < 0) break;
+      cur = domain->closest_image(cur, j);
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    while (cur >= 0 && n <= count[atom->molecule[i]]) {
+      sum += Eigen::Map<const Eigen::Vector3d>(x[cur]);
+      n++;
+      if (!next[cur]) break;
+      const int j = atom->map(next[cur]);
+      cur = j < 0 ? -1 : domain->closest_image(cur, j);
+    }
+    if (n == count[atom->molecule[i]]) {
+      dr = Eigen::Map<const Eigen::Vector3d>(x[i]) - sum / n;
+      return;
+    }
+  }
+  double d[3];
+  relative_position(i, d);
+  const tagint m = atom->molecule[i];
+  dr = Eigen::Vector3d(d[0] - centroid[3 * m], d[1] - centroid[3 * m + 1], d[2] - centroid[3 * m + 2]);
+}
+
 /* minimum-image position of local atom i relative to its fiber's reference */
 
 void ComputeStressSlenderbody::relative_position(int i, double *d) const
@@ -230,9 +267,8 @@ void ComputeStressSlenderbody::compute_vector()
       const Eigen::Map<const Eigen::Vector3d> xi(x[i]), vi(v[i]);
       const Eigen::Vector3d du = flow.velocity(xi) - vi;
       const Eigen::Vector3d vv = du - 0.5 * p.dot(du) * p;
-      relative_position(i, xu);
-      const Eigen::Vector3d dr(xu[0] - centroid[3 * m], xu[1] - centroid[3 * m + 1],
-                               xu[2] - centroid[3 * m + 2]);
+      Eigen::Vector3d dr;
+      offset_from_centroid(i, dr);
       S += (4.0 * MY_PI * eta0 * l * il) * (vv * dr.transpose() + dr * vv.transpose());
     }
   }
@@ -251,8 +287,8 @@ void ComputeStressSlenderbody::compute_vector()
         if (!(mask[i] & groupbit)) continue;
         const tagint m = molecule[i];
         if (m <= 0 || m > maxmol) continue;
-        relative_position(i, xu);
-        const Eigen::Vector3d dr(xu[0] - centroid[3 * m], xu[1] - centroid[3 * m + 1], xu[2] - centroid[3 * m + 2]);
+        Eigen::Vector3d dr;
+        offset_from_centroid(i, dr);
         const Eigen::Map<const Eigen::Vector3d> Fi(fc[i]);
         C -= 0.5 * (dr * Fi.transpose() + Fi * dr.transpose());
       }

@@ -16,6 +16,7 @@ ComputeStyle(stress/slenderbody,ComputeStressSlenderbody);
 
 #include "compute.h"
 
+#include <Eigen/Core>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -43,6 +44,7 @@ class ComputeStressSlenderbody : public Compute {
   void fiber_geometry();
   void fiber_centroids();
   void relative_position(int i, double *d) const;
+  void offset_from_centroid(int i, Eigen::Vector3d &dr) const;
 };
 
 }    // namespace LAMMPS_NS

@@ -442,6 +442,10 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
       }
     }
   }
+  // the projection moved owned segments and this rank's chain images; other
+  // ghost images (and other ranks' copies) follow now, so that everything
+  // after the solve (computes, output) sees one configuration
+  if (project) comm->forward_comm();
   local_diag[0] = sum_th;
   local_diag[1] = sum_ph;
   local_diag[2] = max_gap;

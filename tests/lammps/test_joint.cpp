@@ -331,3 +331,25 @@ TEST(Joint, HeunIsSecondOrderWithImplicitHinges)
   EXPECT_LT(drift[1][0] / drift[1][1], 5.0);
   EXPECT_LT(drift[1][1], 0.05 * drift[0][1]);
 }
+
+TEST(Joint, StressOfAFiberLongerThanHalfTheBox)
+{
+  // the chain-walk centroid of term (b) is exact in any box: sigma V of one
+  // rigid fiber (L = 10) is the same in a box of 12 and of 40
+  const int n = 5;
+  double sV[2];
+  const double boxes[2] = {12.0, 40.0};
+  for (int k = 0; k < 2; k++) {
+    Lammps L;
+    setup_fibers(L, tmp("small.data"), boxes[k],
+                 {{n, 1.0, n / 75.0, 0.0, 0.0, tilted({1.0, 0.0, 0.3}), {boxes[k] / 2, boxes[k] / 2, boxes[k] / 2}}},
+                 "fiber/joint rigid", "euler", 0.01, true);
+    L.cmd("compute sig all stress/slenderbody");
+    L.cmd("run 1");
+    auto *c = L.compute("sig");
+    c->compute_vector();
+    sV[k] = c->vector[4] * boxes[k] * boxes[k] * boxes[k];
+  }
+  std::printf("[ small box ] sigma_xz V: box 12 %.12e, box 40 %.12e\n", sV[0], sV[1]);
+  EXPECT_NEAR(sV[0], sV[1], 1e-9 * std::fabs(sV[1]));
+}
