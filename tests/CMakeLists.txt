@@ -29,3 +29,15 @@ foreach(t module builders)
   set_tests_properties(python_${t} PROPERTIES TIMEOUT 600
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")
 endforeach()
+
+# the examples, as a user runs them (exit status = their own PASS/FAIL
+# against theory); the main one of the README in full, the others shortened
+set(FIBER_EXAMPLE_ENV "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+add_test(NAME example_jeffery COMMAND ${FIBER_PYTHON} run.py WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/jeffery)
+add_test(NAME example_rods COMMAND ${FIBER_PYTHON} run.py --no-plot WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/rods)
+add_test(NAME example_orbit_nseg COMMAND ${FIBER_PYTHON} run.py --rp 75 150 --nseg 5 --no-plot
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/orbit_nseg)
+add_test(NAME example_shapes COMMAND ${FIBER_PYTHON} run.py --strain 20 --no-plot
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/shapes)
+set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes PROPERTIES
+  TIMEOUT 600 LABELS examples ENVIRONMENT "${FIBER_EXAMPLE_ENV}")
