@@ -24,7 +24,8 @@ add_library(fiber_numerics STATIC
   src/FIBER/fiber_resistance.cpp
   src/FIBER/fiber_flow.cpp
   src/FIBER/fiber_chain.cpp
-  src/FIBER/fiber_segment_contact.cpp)
+  src/FIBER/fiber_segment_contact.cpp
+  src/FIBER/fiber_cluster.cpp)
 target_include_directories(fiber_numerics PUBLIC src/FIBER)
 target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// Cluster solve with static friction (MODEL.md 7.5 algorithm A): stick holds
+// the contact, slip obeys the Coulomb bound, mu_s = 0 is frictionless, the
+// result does not depend on the order of the contacts, joints alone match the
+// chain solve.
+#include "fiber_chain.h"
+#include "fiber_cluster.h"
+#include "fiber_resistance.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+using namespace FiberNumerics;
+
+namespace {
+const AmbientFlow still;
+
+ClusterBody body(const Eigen::Vector3d &x, const Eigen::Vector3d &p, const Eigen::Vector3d &F = Eigen::Vector3d::Zero())
+{
+  return {x, p.normalized(), 1.0, segment_mobility(1.0, 10.0, 1.0), F, Eigen::Vector3d::Zero()};
+}
+
+// two crossed segments touching: a along x at the origin, b along y above
+// it; contact 0.3 along a and -0.2 along b; b pushed along x
+struct Pair2 {
+  std::vector<ClusterBody> bodies;
+  std::vector<ClusterContact> contacts;
+  Pair2(double mu_s, double mu_k, double push)
+  {
+    bodies = {body({0, 0, 0}, {1, 0, 0}), body({0.3, 0.2, 0.2}, {0, 1, 0}, {push, 0, 0})};
+    contacts = {{0, 1, {0.3, 0, 0}, {0, -0.2, 0}, {0, 0, 1}, 1.0, mu_s, mu_k, Eigen::Vector3d::Zero()}};
+  }
+};
+}    // namespace
+
+TEST(Cluster, StickHoldsTheContactPoint)
+{
+  Pair2 s(5.0, 0.0, 0.3);
+  ClusterResult r;
+  solve_cluster(still, s.bodies, {}, s.contacts, r);
+  ASSERT_TRUE(r.contacts[0].stick);
+  EXPECT_LT(r.contacts[0].slip.norm(), 1e-13);
+  EXPECT_LE(r.contacts[0].f.norm(), 5.0 * 1.0);
+  EXPECT_LT(std::fabs(r.contacts[0].f.dot(s.contacts[0].n)), 1e-13);    // tangential
+  // the friction pair is equal and opposite: total constraint force zero
+  EXPECT_LT((r.Fc[0] + r.Fc[1]).norm(), 1e-13);
+  EXPECT_LT(r.residual, 1e-13);
+  EXPECT_EQ(r.iterations, 1);
+}
+
+TEST(Cluster, SlipObeysTheCoulombBound)
+{
+  // the stick force needed exceeds mu_s F_N: the contact slides; with
+  // mu_k = 0 (the paper) there is no friction force at all
+  Pair2 s0(5.0, 0.0, 0.3);
+  ClusterResult r0;
+  solve_cluster(still, s0.bodies, {}, s0.contacts, r0);
+  const double needed = r0.contacts[0].f.norm();
+  ASSERT_GT(needed, 0.0);
+  Pair2 s(0.5 * needed, 0.0, 0.3);
+  ClusterResult r;
+  solve_cluster(still, s.bodies, {}, s.contacts, r);
+  EXPECT_FALSE(r.contacts[0].stick);
+  EXPECT_EQ(r.contacts[0].f.norm(), 0.0);
+  EXPECT_GT(r.contacts[0].slip.norm(), 1e-6);
+  EXPECT_EQ(r.iterations, 2);
+  // mu_k > 0: kinetic force at the bound, opposing the sliding of b
+  Pair2 k(0.5 * needed, 0.25 * needed, 0.3);
+  ClusterResult rk;
+  solve_cluster(still, k.bodies, {}, k.contacts, rk);
+  EXPECT_FALSE(rk.contacts[0].stick);
+  EXPECT_NEAR(rk.contacts[0].f.norm(), 0.25 * needed, 1e-14);
+  EXPECT_LT(rk.contacts[0].f.dot(rk.contacts[0].slip), 0.0);
+}
+
+TEST(Cluster, ZeroStaticFrictionIsFrictionless)
+{
+  Pair2 s(0.0, 0.0, 0.3);
+  ClusterResult r;
+  solve_cluster(still, s.bodies, {}, s.contacts, r);
+  for (int b = 0; b < 2; b++) {
+    EXPECT_EQ(r.Fc[b].norm(), 0.0);
+    EXPECT_EQ(r.Tc[b].norm(), 0.0);
+  }
+  EXPECT_EQ(r.iterations, 1);
+}
+
+TEST(Cluster, OrderOfContactsDoesNotMatter)
+{
+  std::vector<ClusterBody> bodies = {body({0, 0, 0}, {1, 0, 0}), body({0.3, 0.2, 0.2}, {0, 1, 0}, {0.3, 0.1, 0}),
+                                     body({-0.4, 0.1, -0.2}, {0.2, 1, 0.1}, {-0.2, 0.3, 0})};
+  std::vector<ClusterContact> c = {
+      {0, 1, {0.3, 0, 0}, {0, -0.2, 0}, {0, 0, 1}, 1.0, 0.4, 0.1, Eigen::Vector3d::Zero()},
+      {0, 2, {-0.4, 0, 0}, {0, -0.1, 0}, {0, 0, -1}, 0.7, 2.0, 0.0, Eigen::Vector3d::Zero()}};
+  ClusterResult r1, r2;
+  solve_cluster(still, bodies, {}, c, r1);
+  std::swap(c[0], c[1]);
+  solve_cluster(still, bodies, {}, c, r2);
+  for (int b = 0; b < 3; b++) {
+    EXPECT_LT((r1.Fc[b] - r2.Fc[b]).norm(), 1e-13);
+    EXPECT_LT((r1.Tc[b] - r2.Tc[b]).norm(), 1e-13);
+  }
+  EXPECT_EQ(r1.contacts[0].stick, r2.contacts[1].stick);
+  EXPECT_EQ(r1.contacts[1].stick, r2.contacts[0].stick);
+}
+
+TEST(Cluster, JointsAloneMatchTheChainSolve)
+{
+  // a three-segment chain in shear with ball joints only (no hinge torque)
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const Eigen::Vector3d p0 = Eigen::Vector3d(0.3, 0.4, 0.8).normalized(), p1 = Eigen::Vector3d(0.2, 0.5, 0.8).normalized(),
+                        p2 = Eigen::Vector3d(0.1, 0.5, 0.85).normalized();
+  const Eigen::Vector3d x0(1, 2, 3), x1 = x0 + p0 + p1, x2 = x1 + p1 + p2;
+  std::vector<ClusterBody> bodies = {body(x0, p0, {0.1, 0, 0}), body(x1, p1), body(x2, p2, {0, -0.2, 0.1})};
+  ClusterResult r;
+  solve_cluster(flow, bodies, {{0, 1}, {1, 2}}, {}, r);
+  std::vector<ChainLink> links;
+  for (const auto &b : bodies)
+    links.push_back({b.x, b.p, Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b.p), b.l, b.m, b.F, b.T});
+  std::vector<ChainJoint> joints(2, {Eigen::Quaterniond::Identity(), 0.0, 0.0});
+  // zero stiffness with rest = relative rotation: no hinge torque at all
+  for (int k = 0; k < 2; k++) joints[k].rest = links[k].q.conjugate() * links[k + 1].q;
+  ChainSolver solver;
+  std::vector<Eigen::Vector3d> Fc, Tc;
+  ChainDiagnostics d;
+  solver.solve(flow, links, joints, HingeMode::Explicit, 0.01, Fc, Tc, d);
+  for (int s = 0; s < 3; s++) {
+    EXPECT_LT((Fc[s] - r.Fc[s]).norm(), 1e-11) << s;
+    EXPECT_LT((Tc[s] - r.Tc[s]).norm(), 1e-11) << s;
+  }
+}
