@@ -12,7 +12,6 @@ Exit code 0 if period and orbit constant agree with theory within --tol.
 
 import argparse
 import os
-import subprocess
 import sys
 import time
 
@@ -22,8 +21,8 @@ try:
     import lammps_fiber    # noqa: F401
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
-import lammps_fiber
 from lammps_fiber import analysis, build
+from lammps_fiber.run import add_exe_option, run_input
 
 import numpy as np
 
@@ -33,33 +32,13 @@ BOX = 10.0
 DATA, OUT, LOG, PNG = "data.jeffery", "jeffery_p.dat", "log.jeffery", "jeffery.png"
 
 
-def default_exe():
-    bdir = os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build"))
-    return os.path.join(bdir, "lmp_fiber")
-
-
 def lammps_vars(a):
     return {"gdot": a.gdot, "strain": a.strain, "dt": a.dt, "every": a.every,
             "out": OUT, "data": DATA}
 
 
-def run_python(a):
-    args = ["-log", LOG, "-screen", "none"]
-    for k, v in lammps_vars(a).items():
-        args += ["-var", k, str(v)]
-    L = lammps_fiber.lammps(cmdargs=args)
-    L.file("in.jeffery")
-    L.close()
-
-
-def run_exe(a):
-    exe = a.exe if a.exe != "auto" else default_exe()
-    if not os.path.isfile(exe):
-        sys.exit(f"run.py: {exe} not found; build it (cmake --build {REPO}/build) or give --exe PATH")
-    cmd = [exe, "-in", "in.jeffery", "-log", LOG, "-screen", "none"]
-    for k, v in lammps_vars(a).items():
-        cmd += ["-var", k, str(v)]
-    subprocess.run(cmd, check=True, timeout=600)
+def run_lammps(a):
+    run_input("in.jeffery", lammps_vars(a), LOG, exe=a.exe, timeout=600)
 
 
 def plot(t, p, p_exact, t_cross_theory, T_theory, C, C_theory, r_e):
@@ -98,9 +77,7 @@ def plot(t, p, p_exact, t_cross_theory, T_theory, C, C_theory, r_e):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", nargs="?", const="auto", default=None,
-                    help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "
-                         "<repo>/build) instead of the Python module")
+    add_exe_option(ap)
     ap.add_argument("--strain", type=float, default=200.0, help="total strain (default 200)")
     ap.add_argument("--dt", type=float, default=0.005, help="time step (default 0.005)")
     ap.add_argument("--every", type=int, default=10, help="output interval in steps (default 10)")
@@ -122,7 +99,7 @@ def main():
     if os.path.exists(OUT):
         os.remove(OUT)
     t_start = time.time()
-    (run_exe if a.exe else run_python)(a)
+    run_lammps(a)
     wall = time.time() - t_start
 
     d = analysis.load_columns(OUT)

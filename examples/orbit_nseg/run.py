@@ -19,7 +19,6 @@ those cases are run, the deviations from Cox at (r_p, N_seg) = (75, 5) and
 import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -29,8 +28,8 @@ try:
     import lammps_fiber    # noqa: F401
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
-import lammps_fiber
 from lammps_fiber import analysis, build
+from lammps_fiber.run import add_exe_option, run_input
 
 import numpy as np
 
@@ -40,11 +39,6 @@ OUTDIR = "out"                      # per-case data, series and logs
 TABLE, PNG = "orbit_nseg.dat", "orbit_nseg.png"
 PAPER = {(75, 5): 0.5, (150, 5): 11.0}          # % deviation from Cox, paper Appendix
 PAPER_TOL = {(75, 5): 0.1, (150, 5): 0.5}       # percentage points
-
-
-def default_exe():
-    bdir = os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build"))
-    return os.path.join(bdir, "lmp_fiber")
 
 
 def closed_form(rp, nseg):
@@ -80,20 +74,8 @@ def run_case(a, rp, nseg, strain):
         os.remove(out)
     var = {"nseg": nseg, "strain": strain, "dt": a.dt, "every": a.every, "seff": a.seff,
            "data": data, "out": out}
-    args = ["-log", log, "-screen", "none"]
-    for k, v in var.items():
-        args += ["-var", k, str(v)]
     t0 = time.time()
-    if a.exe:
-        exe = a.exe if a.exe != "auto" else default_exe()
-        if not os.path.isfile(exe):
-            sys.exit(f"run.py: {exe} not found; build it (cmake --build {REPO}/build) or give "
-                     f"--exe PATH")
-        subprocess.run([exe, "-in", "in.orbit_nseg"] + args, check=True, timeout=3600)
-    else:
-        L = lammps_fiber.lammps(cmdargs=args)
-        L.file("in.orbit_nseg")
-        L.close()
+    run_input("in.orbit_nseg", var, log, exe=a.exe)
     return out, time.time() - t0
 
 
@@ -149,9 +131,7 @@ def plot(rows, rps):
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", nargs="?", const="auto", default=None,
-                    help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "
-                         "<repo>/build) instead of the Python module")
+    add_exe_option(ap)
     ap.add_argument("--rp", type=float, nargs="+", default=[75.0, 100.0, 150.0],
                     help="fiber aspect ratios r_p (default 75 100 150)")
     ap.add_argument("--nseg", type=int, nargs="+", default=[1, 2, 3, 5, 7, 10],

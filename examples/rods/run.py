@@ -14,7 +14,6 @@ orientations (with the rods' Jeffery lambda) within --tol.
 
 import argparse
 import os
-import subprocess
 import sys
 import time
 
@@ -24,8 +23,8 @@ try:
     import lammps_fiber    # noqa: F401
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
-import lammps_fiber
 from lammps_fiber import analysis, build
+from lammps_fiber.run import add_exe_option, run_input
 
 import numpy as np
 
@@ -34,29 +33,12 @@ DATA, SERIES, AVG, DUMP, LOG, PNG = ("data.rods", "rods_series.dat", "rods_avg.d
                                         "rods_p.dump", "log.rods", "rods.png")
 
 
-def default_exe():
-    bdir = os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build"))
-    return os.path.join(bdir, "lmp_fiber")
-
-
 def lammps_vars(a):
     return {"gdot": a.gdot, "strain": a.strain, "dt": a.dt, "nevery": a.nevery, "data": DATA}
 
 
 def run_lammps(a):
-    args = ["-log", LOG, "-screen", "none"]
-    for k, v in lammps_vars(a).items():
-        args += ["-var", k, str(v)]
-    if a.exe:
-        exe = a.exe if a.exe != "auto" else default_exe()
-        if not os.path.isfile(exe):
-            sys.exit(f"run.py: {exe} not found; build it (cmake --build {REPO}/build) or give "
-                     f"--exe PATH")
-        subprocess.run([exe, "-in", "in.rods"] + args, check=True, timeout=3600)
-    else:
-        L = lammps_fiber.lammps(cmdargs=args)
-        L.file("in.rods")
-        L.close()
+    run_input("in.rods", lammps_vars(a), LOG, exe=a.exe)
 
 
 def plot(strain, eta, eta_sb, eta_lam, n1, n1_lam, means, T):
@@ -95,9 +77,7 @@ def plot(strain, eta, eta_sb, eta_lam, n1, n1_lam, means, T):
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", nargs="?", const="auto", default=None,
-                    help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "
-                         "<repo>/build) instead of the Python module")
+    add_exe_option(ap)
     ap.add_argument("--n", type=int, default=200, help="number of rods (default 200)")
     ap.add_argument("--rp", type=float, default=20.0, help="aspect ratio r_p = l/b (default 20)")
     ap.add_argument("--box", type=float, default=8.0, help="cubic box side (default 8)")

@@ -17,7 +17,6 @@ the dump.
 import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -27,8 +26,8 @@ try:
     import lammps_fiber    # noqa: F401
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
-import lammps_fiber
 from lammps_fiber import analysis, build
+from lammps_fiber.run import add_exe_option, run_input
 
 import numpy as np
 
@@ -42,11 +41,6 @@ SHAPES = [("u", "U shape", 0.3, 0.0, (0.912, 0.2710)),
 PNG = "shapes.png"
 
 
-def default_exe():
-    bdir = os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build"))
-    return os.path.join(bdir, "lmp_fiber")
-
-
 def files(name):
     return {"data": f"data.shapes_{name}", "out": f"shapes_{name}.dat",
             "dump": f"shapes_{name}.dump", "log": f"log.shapes_{name}"}
@@ -57,19 +51,7 @@ def run_lammps(a, name, theta, phi):
     var = {"theta": theta, "phi": phi, "seff": a.seff, "strain": a.strain, "dt": a.dt,
            "every": a.every, "dumpevery": a.dumpevery, "data": f["data"], "out": f["out"],
            "dump": f["dump"]}
-    args = ["-log", f["log"], "-screen", "none"]
-    for k, v in var.items():
-        args += ["-var", k, str(v)]
-    if a.exe:
-        exe = a.exe if a.exe != "auto" else default_exe()
-        if not os.path.isfile(exe):
-            sys.exit(f"run.py: {exe} not found; build it (cmake --build {REPO}/build) or give "
-                     f"--exe PATH")
-        subprocess.run([exe, "-in", "in.shapes"] + args, check=True, timeout=3600)
-    else:
-        L = lammps_fiber.lammps(cmdargs=args)
-        L.file("in.shapes")
-        L.close()
+    run_input("in.shapes", var, f["log"], exe=a.exe)
 
 
 # ---------------------------------------------------------------------------
@@ -214,9 +196,7 @@ def plot(results, a):
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--exe", nargs="?", const="auto", default=None,
-                    help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "
-                         "<repo>/build) instead of the Python module")
+    add_exe_option(ap)
     ap.add_argument("--strain", type=float, default=100.0, help="total strain (default 100)")
     ap.add_argument("--dt", type=float, default=0.002, help="time step (default 0.002)")
     ap.add_argument("--seff", type=float, default=0.05, help="stiffness S_eff (default 0.05)")
