@@ -2,23 +2,11 @@
 #include "fiber_chain.h"
 
 #include "fiber_hinge.h"
+#include "fiber_small_matrix.h"
 
 #include <cmath>
 
 namespace FiberNumerics {
-
-namespace {
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d &a)
-{
-  Eigen::Matrix3d m;
-  m << 0, -a[2], a[1], a[2], 0, -a[0], -a[1], a[0], 0;
-  return m;
-}
-Eigen::Matrix3d axial(const Eigen::Vector3d &p, double par, double perp)
-{
-  return perp * Eigen::Matrix3d::Identity() + (par - perp) * p * p.transpose();
-}
-}    // namespace
 
 void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &links,
                         const std::vector<ChainJoint> &joints, HingeMode mode, double dt,

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-only
 #include "fiber_cluster.h"
 
+#include "fiber_small_matrix.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -11,16 +13,6 @@ namespace {
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-Eigen::Matrix3d cross_matrix(const Eigen::Vector3d &a)
-{
-  Eigen::Matrix3d m;
-  m << 0, -a[2], a[1], a[2], 0, -a[0], -a[1], a[0], 0;
-  return m;
-}
-Eigen::Matrix3d axial(const Eigen::Vector3d &p, double par, double perp)
-{
-  return perp * Eigen::Matrix3d::Identity() + (par - perp) * p * p.transpose();
-}
 // a unit tangent basis of the plane normal to n
 void tangents(const Eigen::Vector3d &n, Eigen::Vector3d &t1, Eigen::Vector3d &t2)
 {
