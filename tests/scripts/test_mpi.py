@@ -50,9 +50,10 @@ run {steps}
 
 
 CONTACTS = SCRIPT.replace("comm_modify cutoff 2.5\n", "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
-                          "pair_coeff * * 1.0 20.0\ncompute P all pair fiber/friction\n").replace(
+                          "pair_coeff * * 1.0 20.0\ncompute P all pair fiber/friction\ncompute ca all fiber/contact/atom\n"
+                          "compute cs all reduce sum c_ca[1]\ncompute cm all reduce max c_ca[5]\n").replace(
     "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8]",
-    "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8] c_sig[13] c_P[1]").replace(
+    "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8] c_sig[13] c_P[1] c_cs c_cm").replace(
     "run 3000", "run 1500")
 
 
