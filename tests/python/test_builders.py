@@ -15,32 +15,18 @@ explicit image shifts instead of the minimum image, no cell list).
 import itertools
 import math
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
 import time
-import traceback
 from fractions import Fraction
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-BUILD = os.path.abspath(os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build")))
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
+from harness import BUILD, PY, TMP, check, main, test
+from harness import run_sub as _run_sub
 
 import numpy as np
 
 from lammps_fiber import build
 
-PASSED, FAILED, TESTS = [], [], []
 LMP = os.path.join(BUILD, "lmp_fiber")
-TMP = tempfile.mkdtemp(prefix="fiber_buildtest_")
-PY = sys.executable
-SUB_ENV = dict(os.environ, PYTHONPATH=os.pathsep.join(
-    [os.path.join(REPO, "python")] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
 
 # MODEL.md 4.5: (theta_eq, phi_eq) -> (end-to-end / L, R_g(centres) / L), N_seg = 5
 SHAPE_TABLE = {
@@ -53,20 +39,8 @@ SHAPE_TABLE = {
 }
 
 
-def check(name, cond, detail=""):
-    (PASSED if cond else FAILED).append(name)
-    print(f"[{'PASS' if cond else 'FAIL'}] {name}" + (f": {detail}" if detail else ""))
-    return cond
-
-
-def test(fn):
-    TESTS.append(fn)
-    return fn
-
-
 def run_sub(args, timeout=120):
-    return subprocess.run(args, capture_output=True, text=True, timeout=timeout,
-                          env=SUB_ENV, cwd=TMP)
+    return _run_sub(args, timeout=timeout)
 
 
 def raises(fn, *args, **kwargs):
@@ -615,24 +589,6 @@ def test_lammps_reads():
     check("lmp_fiber reads an N_seg = 1 suspension (0 bonds, bond_coeff * valid)",
           r.returncode == 0 and "\n  54 atoms\n" in r.stdout,
           "" if r.returncode == 0 else (r.stdout + r.stderr).strip()[-200:])
-
-
-def main():
-    for fn in TESTS:
-        print(f"--- {fn.__name__}")
-        t0 = time.perf_counter()
-        try:
-            fn()
-        except Exception as exc:    # noqa: BLE001  (an exception fails that test)
-            check(fn.__name__, False, f"raised {type(exc).__name__}: {exc}")
-            traceback.print_exc()
-        print(f"    ({time.perf_counter() - t0:.1f} s)")
-    if FAILED:
-        print(f"\nfailed: {'; '.join(FAILED)}\n(files kept in {TMP})")
-    else:
-        shutil.rmtree(TMP, ignore_errors=True)
-    print(f"\n{len(PASSED)} passed, {len(FAILED)} failed")
-    return 0 if not FAILED else 1
 
 
 if __name__ == "__main__":

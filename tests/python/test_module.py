@@ -11,56 +11,20 @@ so every check that expects an error runs in a subprocess with a timeout.
 
 import math
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
-import traceback
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-BUILD = os.path.abspath(os.environ.get("FIBER_BUILD_DIR", os.path.join(REPO, "build")))
-if "FIBER_BUILD_DIR" not in os.environ:
-    os.environ["FIBER_BUILD_DIR"] = BUILD
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
+from harness import BUILD, PY, SUB_ENV, TMP, check, main, run_sub, test
 
 import numpy as np
 
-PASSED, FAILED, TESTS = [], [], []
 for _f in ("libfiber.so", "lmp_fiber"):
     if not os.path.isfile(os.path.join(BUILD, _f)):
         print(f"test_module.py: {os.path.join(BUILD, _f)} does not exist; set FIBER_BUILD_DIR to "
               f"the build directory (cmake --build <dir>)")
         print("0 passed, 1 failed")
         sys.exit(1)
-TMP = tempfile.mkdtemp(prefix="fiber_pytest_")
-PY = sys.executable
-SUB_ENV = dict(os.environ, PYTHONPATH=os.pathsep.join(
-    [os.path.join(REPO, "python")] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
-
-
-def check(name, cond, detail=""):
-    (PASSED if cond else FAILED).append(name)
-    print(f"[{'PASS' if cond else 'FAIL'}] {name}" + (f": {detail}" if detail else ""))
-    return cond
-
-
-def test(fn):
-    """Register a test function (run by main() in definition order)."""
-    TESTS.append(fn)
-    return fn
-
-
 def rel(a, b):
     return abs(a - b) / abs(b)
-
-
-def run_sub(args, timeout=60, env=None):
-    return subprocess.run(args, capture_output=True, text=True, timeout=timeout,
-                          env=env or SUB_ENV, cwd=TMP)
 
 
 # ---------------------------------------------------------------------------
@@ -427,22 +391,6 @@ def test_slender_body_stress():
     check("Cox r_e(75) = 44.76 and chain r_eff(10.5, 5) = 44.99 (MODEL.md 3.4)",
           abs(analysis.cox_equivalent_aspect_ratio(75) - 44.76) < 0.005 and
           abs(analysis.chain_effective_aspect_ratio(10.5, 5) - 44.99) < 0.005)
-
-
-def main():
-    for fn in TESTS:
-        print(f"--- {fn.__name__}")
-        try:
-            fn()
-        except Exception as exc:    # noqa: BLE001  (an exception fails that test)
-            check(fn.__name__, False, f"raised {type(exc).__name__}: {exc}")
-            traceback.print_exc()
-    if FAILED:
-        print(f"\nfailed: {'; '.join(FAILED)}\n(files kept in {TMP})")
-    else:
-        shutil.rmtree(TMP, ignore_errors=True)
-    print(f"\n{len(PASSED)} passed, {len(FAILED)} failed")
-    return 0 if not FAILED else 1
 
 
 if __name__ == "__main__":
