@@ -47,15 +47,36 @@ template <class T> Command *command_creator(LAMMPS *lmp)
   return new T(lmp);
 }
 
+// The fix, compute and pair styles, once: inserted into LAMMPS's maps by
+// register_maps() and handed to LAMMPS's plugin registry by lammpsplugin_init()
+struct StyleEntry {
+  const char *style, *name, *info;
+  Fix *(*fix)(LAMMPS *, int, char **);
+  Compute *(*compute)(LAMMPS *, int, char **);
+  Pair *(*pair)(LAMMPS *);
+};
+const StyleEntry styles[] = {
+    {"fix", "fiber/inertialess", "FIBER fix fiber/inertialess (overdamped fiber segments)",
+     &fix_creator<FixFiberInertialess>, nullptr, nullptr},
+    {"fix", "fiber/joint", "FIBER fix fiber/joint (joints and hinges of flexible fibers)",
+     &fix_creator<FixFiberJoint>, nullptr, nullptr},
+    {"pair", "fiber/friction", "FIBER pair style fiber/friction (segment contacts, normal repulsion)",
+     nullptr, nullptr, &pair_creator<PairFiberFriction>},
+    {"compute", "stress/slenderbody", "FIBER compute stress/slenderbody (slender-body particle stress)",
+     nullptr, &compute_creator<ComputeStressSlenderbody>, nullptr},
+    {"compute", "fiber/contact/atom", "FIBER compute fiber/contact/atom (contacts and contact force per segment)",
+     nullptr, &compute_creator<ComputeFiberContactAtom>, nullptr},
+};
+
 // styles that live in the maps 'clear' recreates
 void register_maps(LAMMPS *lmp)
 {
   (*lmp->atom->avec_map)["fiberseg"] = &avec_creator<AtomVecFiberSeg>;
-  (*lmp->modify->fix_map)["fiber/inertialess"] = &fix_creator<FixFiberInertialess>;
-  (*lmp->modify->fix_map)["fiber/joint"] = &fix_creator<FixFiberJoint>;
-  (*lmp->modify->compute_map)["stress/slenderbody"] = &compute_creator<ComputeStressSlenderbody>;
-  (*lmp->force->pair_map)["fiber/friction"] = &pair_creator<PairFiberFriction>;
-  (*lmp->modify->compute_map)["fiber/contact/atom"] = &compute_creator<ComputeFiberContactAtom>;
+  for (const StyleEntry &e : styles) {
+    if (e.fix) (*lmp->modify->fix_map)[e.name] = e.fix;
+    if (e.compute) (*lmp->modify->compute_map)[e.name] = e.compute;
+    if (e.pair) (*lmp->force->pair_map)[e.name] = e.pair;
+  }
 }
 
 bool registered(LAMMPS *lmp)
@@ -122,34 +143,16 @@ extern "C" void lammpsplugin_init(void *lmpptr, void *handle, void *regfunc)
   plugin.author = "FIBER developers";
   plugin.handle = handle;
 
-  plugin.style = "fix";
-  plugin.name = "fiber/inertialess";
-  plugin.info = "FIBER fix fiber/inertialess (overdamped fiber segments)";
-  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberInertialess>);
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "fiber/joint";
-  plugin.info = "FIBER fix fiber/joint (joints and hinges of flexible fibers)";
-  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&fix_creator<FixFiberJoint>);
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "pair";
-  plugin.name = "fiber/friction";
-  plugin.info = "FIBER pair style fiber/friction (segment contacts, normal repulsion)";
-  plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(&pair_creator<PairFiberFriction>);
-  (*reg)(&plugin, lmp);
-
-  plugin.style = "compute";
-  plugin.name = "stress/slenderbody";
-  plugin.info = "FIBER compute stress/slenderbody (slender-body particle stress)";
-  plugin.creator.v2 =
-      reinterpret_cast<lammpsplugin_factory2 *>(&compute_creator<ComputeStressSlenderbody>);
-  (*reg)(&plugin, lmp);
-
-  plugin.name = "fiber/contact/atom";
-  plugin.info = "FIBER compute fiber/contact/atom (contacts and contact force per segment)";
-  plugin.creator.v2 = reinterpret_cast<lammpsplugin_factory2 *>(&compute_creator<ComputeFiberContactAtom>);
-  (*reg)(&plugin, lmp);
+  for (const StyleEntry &e : styles) {
+    plugin.style = e.style;
+    plugin.name = e.name;
+    plugin.info = e.info;
+    if (e.pair) plugin.creator.v1 = reinterpret_cast<lammpsplugin_factory1 *>(e.pair);
+    else
+      plugin.creator.v2 = e.fix ? reinterpret_cast<lammpsplugin_factory2 *>(e.fix)
+                                : reinterpret_cast<lammpsplugin_factory2 *>(e.compute);
+    (*reg)(&plugin, lmp);
+  }
 
   plugin.style = "command";
   plugin.name = "fiber_register";
