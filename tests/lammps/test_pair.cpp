@@ -28,6 +28,20 @@ void two_segments(Lammps &L, const std::string &name, const Eigen::Vector3d &xj,
          "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * " + coeff +
          "\nfix move all fiber/inertialess eta0 1.0\nrun 0");
 }
+
+// two crossed one-segment fibers (along x and y, radius 0.1) with centres
+// dz apart along z, pushed together with +-0.5 along z by fix addforce, F = 50,
+// a = 200, scheme euler; 'extra' goes before the run, 'run' is the run command
+void pressed_pair(Lammps &L, const std::string &name, double dz, const std::string &extra, const std::string &run)
+{
+  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+  write_data(tmp(name), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+                               {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10 + dz}});
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
+         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
+         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\n" + extra + "\n" + run);
+}
 }    // namespace
 
 TEST(Pair, ForceLawAndBalance)
@@ -88,13 +102,7 @@ TEST(Pair, PressedSegmentsSettleAtTheForceBalanceGap)
   // steady state has F exp(-a h) = f_push, h = ln(F / f_push) / a
   const double F = 50.0, a = 200.0, push = 0.5;
   Lammps L;
-  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
-  write_data(tmp("press.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
-                                       {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.4}});
-  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("press.data") +
-         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
-         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
-         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ntimestep 0.002\nrun 20000");
+  pressed_pair(L, "press.data", 0.4, "timestep 0.002", "run 20000");
   auto *atom = L.lmp->atom;
   const double gap = atom->x[L.local(2)][2] - atom->x[L.local(1)][2] - 0.2;
   const double expect = std::log(F / push) / a;
@@ -110,14 +118,8 @@ TEST(Pair, ContactStressOfPressedSegments)
   // sigma_zz = -d f / V, all other components zero
   const double push = 0.5;
   Lammps L;
-  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
-  write_data(tmp("cstress.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
-                                         {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.4}});
-  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("cstress.data") +
-         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
-         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
-         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ntimestep 0.002\ncompute sig all stress/slenderbody"
-         "\ncompute ca all fiber/contact/atom\nrun 20000");
+  pressed_pair(L, "cstress.data", 0.4, "timestep 0.002\ncompute sig all stress/slenderbody\ncompute ca all fiber/contact/atom",
+               "run 20000");
   auto *atom = L.lmp->atom;
   const double d = atom->x[L.local(2)][2] - atom->x[L.local(1)][2];
   auto *c = L.compute("sig");
@@ -167,17 +169,10 @@ TEST(Pair, StiffnessDiagnosticPredictsTheStepLimit)
   const double rate = a * push * 2 * m.mu_t_perp;
   for (double rdt : {1.5, 2.5}) {
     Lammps L;
-    const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
     const double gap0 = std::log(50.0 / push) / a;
-    write_data(tmp("stiff.data"), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
-                                         {2, 2 - 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10, 10.2 + gap0 + 1e-4}});
     char dtline[64];
     std::snprintf(dtline, sizeof(dtline), "timestep %.17g", rdt / rate);
-    L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("stiff.data") + "\n" + dtline +
-           "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0"
-           "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\nfix p2 two addforce 0 0 -0.5"
-           "\nfix move all fiber/inertialess eta0 1.0 scheme euler\ncompute ca all fiber/contact/atom"
-           "\nrun 0");
+    pressed_pair(L, "stiff.data", 0.2 + gap0 + 1e-4, std::string(dtline) + "\ncompute ca all fiber/contact/atom", "run 0");
     auto *atom = L.lmp->atom;
     auto *ca = L.compute("ca");
     ca->compute_peratom();
