@@ -36,7 +36,7 @@ int axis_index(char c)
 
 ComputeStressSlenderbody::ComputeStressSlenderbody(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr), contacts(nullptr),
-    maxmol(0), multi_segment(false)
+    maxmol(0), multi_segment(false), min_image_centroids(false)
 {
   const std::string usage = "; usage: compute ID group stress/slenderbody [rp <r_p>] "
                             "[shear <flow><gradient>, e.g. xz]";
@@ -140,6 +140,17 @@ void ComputeStressSlenderbody::fiber_geometry()
   centroid.assign(multi_segment ? 3 * nf : 0, 0.0);
   ref_local.assign(multi_segment ? 3 * nf : 0, 0.0);
   ref.assign(multi_segment ? 3 * nf : 0, 0.0);
+  // jointed fibers get their centroids along the joints (prev/next, set by
+  // fix fiber/joint, whose init runs before this one); others by minimum image
+  min_image_centroids = false;
+  if (multi_segment) {
+    const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
+    int loose = 0, any;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && count[molecule[i]] > 1 && !prev[i] && !next[i]) loose = 1;
+    MPI_Allreduce(&loose, &any, 1, MPI_INT, MPI_MAX, world);
+    min_image_centroids = any != 0;
+  }
   if (multi_segment) {
     std::vector<tagint> mine(nf, MAXTAGINT);
     for (int i = 0; i < nlocal; i++)
@@ -184,7 +195,7 @@ void ComputeStressSlenderbody::fiber_centroids()
    minimum-image centroid of fiber_centroids() (fibers shorter than half the
    box along each axis). */
 
-void ComputeStressSlenderbody::offset_from_centroid(int i, Eigen::Vector3d &dr) const
+void ComputeStressSlenderbody::offset_from_centroid(int i, Eigen::Vector3d &dr)
 {
   const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
   double **x = atom->x;
@@ -204,10 +215,12 @@ void ComputeStressSlenderbody::offset_from_centroid(int i, Eigen::Vector3d &dr) 
       const int j = atom->map(next[cur]);
       cur = j < 0 ? -1 : domain->closest_image(cur, j);
     }
-    if (n == count[atom->molecule[i]]) {
-      dr = Eigen::Map<const Eigen::Vector3d>(x[i]) - sum / n;
-      return;
-    }
+    if (n != count[atom->molecule[i]])
+      error->one(FLERR, fmt::format("Compute stress/slenderbody: the joints of fiber {} do not reach all "
+                                    "its segments from segment {} (communication cutoff shorter than "
+                                    "the fiber?)", atom->molecule[i], atom->tag[i]));
+    dr = Eigen::Map<const Eigen::Vector3d>(x[i]) - sum / n;
+    return;
   }
   double d[3];
   relative_position(i, d);
@@ -239,7 +252,17 @@ void ComputeStressSlenderbody::compute_vector()
 {
   invoked_vector = update->ntimestep;
   if (atom->natoms > 0 && maxmol == 0) fiber_geometry();
-  if (multi_segment) fiber_centroids();
+  if (multi_segment && min_image_centroids) fiber_centroids();
+  // dr_i of every segment once, for terms (b) and (c)
+  if (multi_segment) {
+    offsets.resize(3 * static_cast<size_t>(atom->nlocal));
+    Eigen::Vector3d dr;
+    for (int i = 0; i < atom->nlocal; i++) {
+      if (!(atom->mask[i] & groupbit) || atom->molecule[i] <= 0 || atom->molecule[i] > maxmol) continue;
+      offset_from_centroid(i, dr);
+      for (int k = 0; k < 3; k++) offsets[3 * i + k] = dr[k];
+    }
+  }
 
   const FiberNumerics::AmbientFlow flow = integrator->current_flow();
   const double eta0 = integrator->viscosity();
@@ -251,7 +274,6 @@ void ComputeStressSlenderbody::compute_vector()
   const int *mask = atom->mask;
 
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  double xu[3];
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const tagint m = molecule[i];
@@ -267,8 +289,7 @@ void ComputeStressSlenderbody::compute_vector()
       const Eigen::Map<const Eigen::Vector3d> xi(x[i]), vi(v[i]);
       const Eigen::Vector3d du = flow.velocity(xi) - vi;
       const Eigen::Vector3d vv = du - 0.5 * p.dot(du) * p;
-      Eigen::Vector3d dr;
-      offset_from_centroid(i, dr);
+      const Eigen::Map<const Eigen::Vector3d> dr(&offsets[3 * i]);
       S += (4.0 * MY_PI * eta0 * l * il) * (vv * dr.transpose() + dr * vv.transpose());
     }
   }
@@ -287,9 +308,7 @@ void ComputeStressSlenderbody::compute_vector()
         if (!(mask[i] & groupbit)) continue;
         const tagint m = molecule[i];
         if (m <= 0 || m > maxmol) continue;
-        Eigen::Vector3d dr;
-        offset_from_centroid(i, dr);
-        const Eigen::Map<const Eigen::Vector3d> Fi(fc[i]);
+        const Eigen::Map<const Eigen::Vector3d> dr(&offsets[3 * i]), Fi(fc[i]);
         C -= 0.5 * (dr * Fi.transpose() + Fi * dr.transpose());
       }
     }

@@ -37,6 +37,8 @@ class ComputeStressSlenderbody : public Compute {
   tagint maxmol;
   std::vector<double> inv_log2rp;    // 1/ln(2 r_p) of each fiber
   bool multi_segment;                // some fiber has > 1 segment: term (b) is needed
+  bool min_image_centroids;          // some of them without joints: fiber_centroids() needed
+  std::vector<double> offsets;       // dr_i = x_i - r_c of each local segment (3 per atom)
   std::vector<double> centroid_local, centroid, ref_local, ref;
   std::vector<int> count;
   std::vector<tagint> ref_tag;       // lowest atom ID of each fiber: its reference segment
@@ -44,7 +46,7 @@ class ComputeStressSlenderbody : public Compute {
   void fiber_geometry();
   void fiber_centroids();
   void relative_position(int i, double *d) const;
-  void offset_from_centroid(int i, Eigen::Vector3d &dr) const;
+  void offset_from_centroid(int i, Eigen::Vector3d &dr);
 };
 
 }    // namespace LAMMPS_NS
