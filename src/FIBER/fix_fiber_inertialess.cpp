@@ -126,7 +126,6 @@ void FixFiberInertialess::init()
     error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
-  cache_radius = cache_halflen = -1.0;    // eta0 or re may differ from the last run
 
   deform = nullptr;
   for (int j = 0; j < modify->nfix; j++)
