@@ -130,3 +130,86 @@ TEST(Cluster, JointsAloneMatchTheChainSolve)
     EXPECT_LT((Tc[s] - r.Tc[s]).norm(), 1e-11) << s;
   }
 }
+
+namespace {
+// a three-segment bent chain in shear, with hinge stiffness and a rest shape
+// different from the current one
+struct BentChain {
+  AmbientFlow flow;
+  std::vector<ClusterBody> bodies;
+  std::vector<ChainLink> links;
+  std::vector<ChainJoint> joints;
+  BentChain()
+  {
+    const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+    flow = ambient_flow(h, hr, z, z);
+    const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 0.2, 0).normalized()));
+    const Eigen::Quaterniond q1 = q0 * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+    const Eigen::Quaterniond q2 = q1 * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0, 1, 0.3).normalized()));
+    const Eigen::Quaterniond q[3] = {q0, q1, q2};
+    Eigen::Vector3d x(1, 2, 3);
+    for (int s = 0; s < 3; s++) {
+      const Eigen::Vector3d p = q[s] * Eigen::Vector3d::UnitZ();
+      if (s > 0) x += links[s - 1].p + p;
+      const Eigen::Vector3d F = s == 0 ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d(0, -0.2, 0.1 * s);
+      links.push_back({x, p, q[s], 1.0, segment_mobility(1.0, 10.0, 1.0), F, Eigen::Vector3d(0, 0.05 * s, 0)});
+      bodies.push_back({x, p, 1.0, links.back().m, F, links.back().T});
+    }
+    const Eigen::Quaterniond rest(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));
+    joints = {{rest, 7.0, 4.0}, {rest, 7.0, 4.0}};
+  }
+  std::vector<ClusterJoint> cluster_joints(bool implicit, double dt) const
+  {
+    std::vector<ClusterJoint> cj(2);
+    for (int k = 0; k < 2; k++) {
+      cj[k].a = k;
+      cj[k].b = k + 1;
+      set_hinge(cj[k], links[k].q, links[k + 1].q, joints[k].rest, joints[k].kb, joints[k].kt, implicit, dt);
+    }
+    return cj;
+  }
+};
+}    // namespace
+
+TEST(Cluster, HingesMatchTheChainSolve)
+{
+  // explicit and linearly implicit hinges: same forces and torques as the
+  // block-tridiagonal chain solve (round-off of two different factorisations)
+  BentChain c;
+  for (const bool implicit : {false, true}) {
+    ClusterResult r;
+    solve_cluster(c.flow, c.bodies, c.cluster_joints(implicit, 0.01), {}, r);
+    ASSERT_TRUE(r.ok);
+    ChainSolver solver;
+    std::vector<Eigen::Vector3d> Fc, Tc;
+    ChainDiagnostics d;
+    solver.solve(c.flow, c.links, c.joints, implicit ? HingeMode::Implicit : HingeMode::Explicit, 0.01, Fc, Tc, d);
+    for (int s = 0; s < 3; s++) {
+      EXPECT_LT((Fc[s] - r.Fc[s]).norm(), 1e-10 * (1 + Fc[s].norm())) << s << " implicit " << implicit;
+      EXPECT_LT((Tc[s] - r.Tc[s]).norm(), 1e-10 * (1 + Tc[s].norm())) << s << " implicit " << implicit;
+    }
+    EXPECT_LT(r.residual, 1e-11);
+  }
+}
+
+TEST(Cluster, JointAcrossAShearedBoundary)
+{
+  // the last body stored one period up in z (S = (xz, 0, Lz)): with the image
+  // velocity Gamma S of its joint partner the forces are those of the
+  // unwrapped chain; without it they are not
+  BentChain c;
+  const Eigen::Vector3d S(7.0, 0.0, 100.0);
+  std::vector<ClusterBody> shifted = c.bodies;
+  shifted[2].x += S;
+  ClusterResult r0, r1, r2;
+  solve_cluster(c.flow, c.bodies, c.cluster_joints(true, 0.01), {}, r0);
+  std::vector<ClusterJoint> cj = c.cluster_joints(true, 0.01);
+  solve_cluster(c.flow, shifted, cj, {}, r2);
+  cj[1].image_velocity = -(c.flow.Gamma * S);    // b's partner is at x_b - S
+  solve_cluster(c.flow, shifted, cj, {}, r1);
+  for (int s = 0; s < 3; s++) {
+    EXPECT_LT((r0.Fc[s] - r1.Fc[s]).norm(), 1e-9 * (1 + r0.Fc[s].norm())) << s;
+    EXPECT_LT((r0.Tc[s] - r1.Tc[s]).norm(), 1e-9 * (1 + r0.Tc[s].norm())) << s;
+  }
+  EXPECT_GT((r0.Fc[2] - r2.Fc[2]).norm(), 1.0);
+}
