@@ -35,6 +35,7 @@ add_library(fiber SHARED
   src/FIBER/fix_fiber_inertialess.cpp
   src/FIBER/fix_fiber_joint.cpp
   src/FIBER/pair_fiber_friction.cpp
+  src/FIBER/pair_fiber_friction_clusters.cpp
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/compute_fiber_contact_atom.cpp
   src/FIBER/fiber_register.cpp)

@@ -18,7 +18,7 @@ ComputeFiberContactAtom::ComputeFiberContactAtom(LAMMPS *lmp, int narg, char **a
 {
   if (narg != 3) error->all(FLERR, "Compute fiber/contact/atom takes no arguments; usage: compute ID group fiber/contact/atom");
   peratom_flag = 1;
-  size_peratom_cols = 5;    // contacts, fx fy fz of the contact forces, stiffness rate * dt
+  size_peratom_cols = 6;    // contacts, fx fy fz of the contact forces, stiffness rate * dt, sticking
 }
 
 ComputeFiberContactAtom::~ComputeFiberContactAtom()
@@ -37,21 +37,23 @@ void ComputeFiberContactAtom::compute_peratom()
   invoked_peratom = update->ntimestep;
   if (atom->nmax > nmax) {
     nmax = atom->nmax;
-    memory->grow(values, nmax, 5, "fiber/contact/atom:values");
+    memory->grow(values, nmax, 6, "fiber/contact/atom:values");
     array_atom = values;
   }
   int dim;
   double **fc = static_cast<double **>(pair->extract("fcontact", dim));
+  double **ff = static_cast<double **>(pair->extract("ffriction", dim));    // nullptr without friction
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
     const bool in = (mask[i] & groupbit) && fc;
     values[i][0] = in ? fc[i][3] : 0.0;
-    for (int k = 0; k < 3; k++) values[i][1 + k] = in ? fc[i][k] : 0.0;
+    for (int k = 0; k < 3; k++) values[i][1 + k] = in ? fc[i][k] + (ff ? ff[i][k] : 0.0) : 0.0;
     values[i][4] = in ? fc[i][4] : 0.0;
+    values[i][5] = in && ff ? ff[i][3] : 0.0;
   }
 }
 
 double ComputeFiberContactAtom::memory_usage()
 {
-  return 5.0 * nmax * sizeof(double);
+  return 6.0 * nmax * sizeof(double);
 }

@@ -301,6 +301,7 @@ void ComputeStressSlenderbody::compute_vector()
     int dim;
     const double *W = static_cast<double *>(contacts->extract("contact_virial", dim));
     double **fc = static_cast<double **>(contacts->extract("fcontact", dim));
+    double **ff = static_cast<double **>(contacts->extract("ffriction", dim));    // friction, if any
     Eigen::Matrix3d C;
     C << W[0], W[3], W[4], W[3], W[1], W[5], W[4], W[5], W[2];
     if (multi_segment && fc) {
@@ -308,7 +309,9 @@ void ComputeStressSlenderbody::compute_vector()
         if (!(mask[i] & groupbit)) continue;
         const tagint m = molecule[i];
         if (m <= 0 || m > maxmol) continue;
-        const Eigen::Map<const Eigen::Vector3d> dr(&offsets[3 * i]), Fi(fc[i]);
+        const Eigen::Map<const Eigen::Vector3d> dr(&offsets[3 * i]);
+        Eigen::Vector3d Fi(fc[i][0], fc[i][1], fc[i][2]);
+        if (ff) Fi += Eigen::Vector3d(ff[i][0], ff[i][1], ff[i][2]);
         C -= 0.5 * (dr * Fi.transpose() + Fi * dr.transpose());
       }
     }

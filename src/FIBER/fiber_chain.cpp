@@ -8,22 +8,13 @@
 
 namespace FiberNumerics {
 
-void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &links,
-                        const std::vector<ChainJoint> &joints, HingeMode mode, double dt,
-                        std::vector<Eigen::Vector3d> &Fc, std::vector<Eigen::Vector3d> &Tc,
-                        ChainDiagnostics &diag)
+void ChainSolver::measure(const std::vector<ChainLink> &links, const std::vector<ChainJoint> &joints,
+                          ChainDiagnostics &diag)
 {
-  const int n = static_cast<int>(links.size()), nj = n - 1;
-  const bool implicit = mode == HingeMode::Implicit;
-  Fc.assign(n, Eigen::Vector3d::Zero());
-  Tc.assign(n, Eigen::Vector3d::Zero());
+  const int nj = static_cast<int>(links.size()) - 1;
   if (nj < 1) return;
-  M.resize(n);
-  V0.resize(n);
-  C.resize(nj);
   Y.resize(nj);
   rep.resize(nj);
-
   // hinge torques Y^n (MODEL.md 4.3) and angle diagnostics
   for (int k = 0; k < nj; k++) {
     const Eigen::Quaterniond Q = links[k].q.conjugate() * links[k + 1].q;
@@ -45,6 +36,23 @@ void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &l
     diag.max_gap = std::max(diag.max_gap, rep[k].gap);
   }
   diag.njoints += nj;
+}
+
+void ChainSolver::solve(const AmbientFlow &flow, const std::vector<ChainLink> &links,
+                        const std::vector<ChainJoint> &joints, HingeMode mode, double dt,
+                        std::vector<Eigen::Vector3d> &Fc, std::vector<Eigen::Vector3d> &Tc,
+                        ChainDiagnostics &diag)
+{
+  const int n = static_cast<int>(links.size()), nj = n - 1;
+  const bool implicit = mode == HingeMode::Implicit;
+  Fc.assign(n, Eigen::Vector3d::Zero());
+  Tc.assign(n, Eigen::Vector3d::Zero());
+  if (nj < 1) return;
+  M.resize(n);
+  V0.resize(n);
+  C.resize(nj);
+
+  measure(links, joints, diag);
 
   // free velocities (MODEL.md 2.4); explicit hinges enter as known torques
   for (int s = 0; s < n; s++) {

@@ -44,6 +44,9 @@ struct JointReport {              // per joint of the last solve
 class ChainSolver {
  public:
   const std::vector<JointReport> &report() const { return rep; }
+  // hinge torques Y^n and the angle/gap diagnostics of every joint, without
+  // the solve (for fibers whose joints another solve handles); residual 0
+  void measure(const std::vector<ChainLink> &links, const std::vector<ChainJoint> &joints, ChainDiagnostics &diag);
   // Constraint (joint) forces and torques, including the hinge torques, on
   // every link: Fc[s], Tc[s]. Explicit hinges add Y^n to the free torques and
   // solve the 3x3-block ball-joint system; implicit hinges solve the 6x6-block

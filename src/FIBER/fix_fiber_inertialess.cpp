@@ -12,6 +12,9 @@
 #include "fiber_quaternion.h"
 #include "fiber_segment_velocity.h"
 #include "fix_fiber_joint.h"
+#include "force.h"
+#include "pair_fiber_friction.h"
+#include "pair_fiber_friction_clusters.h"
 #include "fmt/format.h"
 #include "memory.h"
 #include "modify.h"
@@ -36,7 +39,7 @@ constexpr int NHIST = 9;
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), scheme_given(false), re_mode(RE_FACTOR), re_value(0.7),
     history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0),
-    joint(nullptr), deform(nullptr), start(nullptr), nmax_start(0)
+    joint(nullptr), friction(nullptr), deform(nullptr), start(nullptr), nmax_start(0)
 {
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>]";
@@ -78,7 +81,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
 
   time_integrate = 1;
   vector_flag = 1;
-  size_vector = 4;
+  size_vector = 10;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -137,6 +140,12 @@ void FixFiberInertialess::init()
       if (joint) error->all(FLERR, "Only one fix fiber/joint is allowed");
       joint = static_cast<FixFiberJoint *>(modify->fix[j]);
     }
+
+  // static friction: rows of this solve when pair fiber/friction has mu_s > 0
+  // (the pair's init_style, which decides, runs before the fixes' init)
+  friction = nullptr;
+  if (auto *pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0)))
+    friction = pair->friction();
 
   // default scheme: ab2, but heun when implicit hinges are in the solve
   // (AB2 does not damp their stiff modes); an explicit ab2 is refused there
@@ -218,9 +227,13 @@ const SegmentMobility &FixFiberInertialess::mobility(double radius, double halfl
 void FixFiberInertialess::solve_velocities(bool shift_history)
 {
   const AmbientFlow flow = current_flow();
-  // joint and hinge forces of multi-segment fibers (MODEL.md 2.5, 7.2)
-  if (joint) joint->constrain(flow, this, shift_history);
+  // joint and hinge forces of multi-segment fibers (MODEL.md 2.5, 7.2); fibers
+  // in friction clusters get theirs from the cluster solve (7.5, 7.9 step 4)
+  if (friction) friction->prepare();
+  if (joint) joint->constrain(flow, this, shift_history, friction ? &friction->clustered_fibers() : nullptr);
+  if (friction) friction->solve(flow, this, joint);
   double **fc = joint ? joint->fcon : nullptr, **tc = joint ? joint->tcon : nullptr;
+  double **cf = friction ? friction->cforce : nullptr;
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
   double **quat = AtomVecFiberSeg::quat_of(atom);
@@ -235,7 +248,10 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
     if (!(mask[i] & groupbit)) continue;
     const Eigen::Map<const Eigen::Vector3d> xi(x[i]);
     Eigen::Vector3d Fi(f[i][0], f[i][1], f[i][2]), Ti(torque[i][0], torque[i][1], torque[i][2]);
-    if (fc) {
+    if (cf && friction->in_cluster(i)) {
+      Fi += Eigen::Map<const Eigen::Vector3d>(cf[i]);
+      Ti += Eigen::Map<const Eigen::Vector3d>(cf[i] + 3);
+    } else if (fc) {
       Fi += Eigen::Map<const Eigen::Vector3d>(fc[i]);
       Ti += Eigen::Map<const Eigen::Vector3d>(tc[i]);
     }
@@ -425,7 +441,11 @@ void FixFiberInertialess::reset_dt()
 
 /* ----------------------------------------------------------------------
    1 max |v - U(x)|, 2 the same times dt (displacement relative to the flow
-   per step), 3 max |omega|, 4 max |omega| dt (rotation per step, rad)
+   per step), 3 max |omega|, 4 max |omega| dt (rotation per step, rad);
+   friction solve of the last solve (0 without static friction): 5 sticking
+   and 6 sliding contacts, 7 active-set passes (largest over the clusters),
+   8 largest residual of the solved rows, 9 clusters, 10 segments in the
+   largest cluster (the same on every rank: every rank solves every cluster)
 ------------------------------------------------------------------------- */
 
 double FixFiberInertialess::compute_vector(int n)
@@ -434,6 +454,7 @@ double FixFiberInertialess::compute_vector(int n)
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
+  if (n >= 4) return friction ? friction->stats[n - 4] : 0.0;
   switch (n) {
     case 0: return global_max[0];
     case 1: return global_max[0] * dtv;

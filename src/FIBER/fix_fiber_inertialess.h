@@ -75,6 +75,7 @@ class FixFiberInertialess : public Fix {
   double cache_radius, cache_halflen;
   FiberNumerics::SegmentMobility cache_mob;
   class FixFiberJoint *joint;    // constraint rows of the joints, if defined
+  class FrictionClusters *friction;    // friction rows of pair fiber/friction, if mu_s > 0
   class Fix *deform;             // fix deform, whose box must follow our positions
   void advance_box();
   // Heun: the state at the start of the step (owned atoms, grown to nmax)

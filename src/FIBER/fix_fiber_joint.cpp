@@ -358,7 +358,8 @@ void FixFiberJoint::walk_chain(int i, const tagint *prev, const tagint *next)
 
 /* ---------------------------------------------------------------------- */
 
-void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberInertialess *integ, bool project)
+void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberInertialess *integ, bool project,
+                              const std::vector<char> *skip)
 {
   if (atom->nmax > nmax_con) {
     nmax_con = atom->nmax;
@@ -418,7 +419,10 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
         links[s].x += dx[s];
       }
     }
-    solver.solve(flow, links, joints, mode, dt, Fc, Tc, diag);
+    const tagint fib = mol[i];
+    const bool clustered = skip && fib > 0 && static_cast<size_t>(fib) < skip->size() && (*skip)[fib];
+    if (clustered) solver.measure(links, joints, diag);
+    else solver.solve(flow, links, joints, mode, dt, Fc, Tc, diag);
     if (!diag.ok)
       error->one(FLERR, fmt::format("Fix fiber/joint: the joint system of fiber {} is not positive "
                                     "definite (degenerate segments?)", mol[i]));
@@ -427,7 +431,7 @@ void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberIn
       const int o = atom->map(tag[chain[s]]);
       if (o < 0 || o >= nlocal) continue;
       done[o] = 1;
-      for (int k = 0; k < 3; k++) {
+      for (int k = 0; k < 3 && !clustered; k++) {
         fcon[o][k] = Fc[s][k];
         tcon[o][k] = Tc[s][k];
       }

@@ -34,13 +34,19 @@ class FixFiberJoint : public Fix {
 
   // called by fix fiber/inertialess in its velocity solve: the joint and
   // hinge forces/torques on every local segment (zero for one-segment
-  // fibers) into fcon/tcon; project = close the joints first (7.3b)
-  void constrain(const FiberNumerics::AmbientFlow &flow, class FixFiberInertialess *integ, bool project);
+  // fibers) into fcon/tcon; project = close the joints first (7.3b);
+  // skip (indexed by fiber ID): fibers whose joints the friction clusters
+  // solve (projected here all the same)
+  void constrain(const FiberNumerics::AmbientFlow &flow, class FixFiberInertialess *integ, bool project,
+                 const std::vector<char> *skip = nullptr);
   // start-of-run work (topology checks, stiffness, rest rotations); called by
   // fix fiber/inertialess's setup before its first solve, whatever the fix order
   void setup_run(class FixFiberInertialess *integ);
   double **fcon, **tcon;
   bool hinges_implicit() const { return implicit; }
+  // hinge constants of fiber (ID) at a joint of mean half-length l (MODEL.md 1.3)
+  double kappa_bend(int fiber, double l) const;
+  double twist() const { return twist_ratio; }
 
  private:
   enum { SEFF, KAPPA, EI, RIGID };
@@ -72,7 +78,6 @@ class FixFiberJoint : public Fix {
   void check_topology();
   void fiber_tables();
   void set_rest_rotations();
-  double kappa_bend(int fiber, double l) const;
   void walk_chain(int i, const tagint *prev, const tagint *next);
 };
 

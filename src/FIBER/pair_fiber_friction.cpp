@@ -17,6 +17,7 @@
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
+#include "pair_fiber_friction_clusters.h"
 #include "update.h"
 
 #include <cmath>
@@ -36,9 +37,10 @@ constexpr double DEFAULT_AHC = 20.0;
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
     mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
-    integrator(nullptr), fcontact(nullptr), nmax_contact(0)
+    integrator(nullptr), fcontact(nullptr), nmax_contact(0), friction_clusters(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
+  for (double &w : normal_virial) w = 0.0;
   comm_reverse = 5;
   single_enable = 0;
   restartinfo = 1;
@@ -51,6 +53,7 @@ PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
 PairFiberFriction::~PairFiberFriction()
 {
   delete[] pvector;
+  delete friction_clusters;
   memory->destroy(fcontact);
   if (allocated) {
     memory->destroy(setflag);
@@ -140,9 +143,6 @@ void PairFiberFriction::coeff(int narg, char **arg)
   if (!(ms >= 0.0) || !(mk >= 0.0) || mk > ms)
     error->all(FLERR, fmt::format("Pair fiber/friction mu_s = {}, mu_k = {} are not allowed; need "
                                   "0 <= mu_k <= mu_s", ms, mk));
-  if (ms > 0.0)
-    error->all(FLERR, "Pair fiber/friction: static friction (mu_s > 0) is not available in this "
-                      "version of FIBER; only the normal repulsion (mu_s = 0) is");
   int count = 0;
   for (int i = ilo; i <= ihi; i++)
     for (int j = std::max(jlo, i); j <= jhi; j++) {
@@ -167,6 +167,20 @@ void PairFiberFriction::init_style()
     error->all(FLERR, "Pair style fiber/friction needs special_bonds lj 0.0 1.0 1.0: joined segments "
                       "(1-2) are excluded from contacts, all others interact");
   neighbor->request(this, instance_me);
+
+  // static friction rows only if some type pair has mu_s > 0 (MODEL.md 2.7)
+  bool fric = false;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] && mu_s[i][j] > 0.0) fric = true;
+  if (fric && !force->newton_pair)
+    error->all(FLERR, "Pair style fiber/friction with static friction (mu_s > 0) needs newton_pair on "
+                      "(each contact is recorded once, by the owner of its first segment)");
+  if (fric && !friction_clusters) friction_clusters = new FrictionClusters(lmp);
+  if (!fric && friction_clusters) {
+    delete friction_clusters;
+    friction_clusters = nullptr;
+  }
 
   // the scaled law needs eta0 and the shear rate (MODEL.md 1.4): at setup()
   scaled = false;
@@ -260,6 +274,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
   for (int i = 0; i < nall; i++)
     for (int k = 0; k < 5; k++) fcontact[i][k] = 0.0;
   double W[6] = {0, 0, 0, 0, 0, 0};
+  if (friction_clusters) friction_clusters->clear_records();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii], itype = type[i];
@@ -284,6 +299,13 @@ void PairFiberFriction::compute(int eflag, int vflag)
         a /= b;
       }
       const double fn = F * std::exp(-a * h);
+      if (friction_clusters && mu_s[itype][jtype] > 0.0) {
+        // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
+        // centres of i and of the image j of the neighbor list
+        const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
+        friction_clusters->add_record(atom->tag[i], atom->tag[j], mol[i], mol[j], ra.data(), rb.data(),
+                                      c.n.data(), fn, mu_s[itype][jtype], mu_k[itype][jtype], dx.data());
+      }
       const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
       const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
       for (int k = 0; k < 3; k++) {
@@ -335,7 +357,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
   pvector[0] = ncontact;
   pvector[1] = fsum;
 
-  for (int k = 0; k < 6; k++) contact_virial[k] = W[k];
+  for (int k = 0; k < 6; k++) normal_virial[k] = W[k];
   if (newton_pair) comm->reverse_comm_pair(this);
 }
 
@@ -360,15 +382,24 @@ void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
 }
 
 /* for compute stress/slenderbody and compute fiber/contact/atom:
-   "contact_virial" (6, this rank's share), "fcontact" (per atom: contact
-   force 0-2, number of contacts 3, largest gap relaxation rate times dt 4,
-   of the last force evaluation) */
+   "contact_virial" (6, this rank's share, normal and friction forces),
+   "fcontact" (per atom: normal contact force 0-2, number of contacts 3,
+   largest gap relaxation rate times dt 4, of the last force evaluation),
+   "ffriction" (per atom: friction force 0-2, sticking contacts 3, of the
+   last solve; nullptr without friction) */
 
 void *PairFiberFriction::extract(const char *name, int &dim)
 {
   if (strcmp(name, "contact_virial") == 0) {
+    // normal forces of the force evaluation + friction forces of the last solve
+    for (int k = 0; k < 6; k++)
+      contact_virial[k] = normal_virial[k] + (friction_clusters ? friction_clusters->virial[k] : 0.0);
     dim = 1;
     return contact_virial;
+  }
+  if (strcmp(name, "ffriction") == 0) {
+    dim = 2;
+    return friction_clusters ? friction_clusters->ffric : nullptr;
   }
   if (strcmp(name, "fcontact") == 0) {
     dim = 2;

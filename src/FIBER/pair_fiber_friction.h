@@ -1,9 +1,9 @@
 /* -*- c++ -*- -------------------------------------------------------------
    FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
    pair_style fiber/friction: contacts between spherocylinder segments,
-   normal repulsion F exp(-a h) on the surface gap h (MODEL.md 1.4, 2.6).
-   Static friction (the constraint rows of MODEL.md 2.7, 7.5) is not part of
-   this version: mu_s must be 0.
+   normal repulsion F exp(-a h) on the surface gap h (MODEL.md 1.4, 2.6),
+   and static friction as constraint rows of the velocity solve of fix
+   fiber/inertialess (MODEL.md 2.7, 7.5; pair_fiber_friction_clusters.h).
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -32,6 +32,8 @@ class PairFiberFriction : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   void *extract(const char *, int &) override;
+  // the friction solve, or nullptr when no type pair has mu_s > 0
+  class FrictionClusters *friction() const { return friction_clusters; }
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -52,9 +54,11 @@ class PairFiberFriction : public Pair {
   // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
   // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and
   // the contact force on every atom (after reverse communication)
-  double contact_virial[6];
+  double contact_virial[6], normal_virial[6];
   double **fcontact;
   int nmax_contact;
+
+  class FrictionClusters *friction_clusters;
 
   void allocate();
   double gap_cutoff(int i, int j) const;

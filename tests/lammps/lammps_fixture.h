@@ -74,14 +74,16 @@ class Lammps {
   LAMMPS_NS::LAMMPS *lmp;
 };
 
-// one segment per line: id fiber type radius halflen qw qx qy qz x y z
-inline void write_data(const std::string &path, double box, const std::vector<std::vector<double>> &atoms)
+// one segment per line: fiber type radius halflen qw qx qy qz x y z (IDs
+// 1, 2, ...); a cubic box of side 'box' with tilt xz
+inline void write_data(const std::string &path, double box, const std::vector<std::vector<double>> &atoms,
+                       int ntypes = 1, double xz = 0.0)
 {
   std::ofstream out(path);
-  out << "FIBER test data\n\n" << atoms.size() << " atoms\n1 atom types\n\n";
-  out << "0 " << box << " xlo xhi\n0 " << box << " ylo yhi\n0 " << box << " zlo zhi\n0 0 0 xy xz yz\n\n";
-  out << "Atoms # fiberseg\n\n";
   out.precision(17);
+  out << "FIBER test data\n\n" << atoms.size() << " atoms\n" << ntypes << " atom types\n\n";
+  out << "0 " << box << " xlo xhi\n0 " << box << " ylo yhi\n0 " << box << " zlo zhi\n0 " << xz << " 0 xy xz yz\n\n";
+  out << "Atoms # fiberseg\n\n";
   for (size_t k = 0; k < atoms.size(); k++) {
     out << k + 1;
     for (double v : atoms[k]) out << ' ' << v;

@@ -61,7 +61,9 @@ CASES += [
     ("negative F", None, PAIR + "pair_coeff * * -1 20\n", "force coefficient -1 is not allowed"),
     ("zero decay", None, PAIR + "pair_coeff * * 1 0\n", "decay coefficient 0 is not allowed"),
     ("mu_k above mu_s", None, PAIR + "pair_coeff * * 1 20 0 0.5\n", "need 0 <= mu_k <= mu_s"),
-    ("static friction", None, PAIR + "pair_coeff * * 1 20 5\n", "static friction (mu_s > 0) is not available"),
+    ("friction with newton off", None, "newton off on\n" + PAIR + "pair_coeff * * 1 20 5\n" + FIX + "run 0\n",
+     "with static friction (mu_s > 0) needs newton_pair on"),
+    ("negative mu_s", None, PAIR + "pair_coeff * * 1 20 -1\n", "mu_s = -1, mu_k = 0 are not allowed"),
     ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",
      "needs special_bonds lj 0.0 1.0 1.0"),
     ("stress on a subgroup with contacts", None, PAIR + "pair_coeff * * 1 20\n" + FIX +

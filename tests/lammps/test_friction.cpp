@@ -1,0 +1,259 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// Static friction of pair fiber/friction in the velocity solve (MODEL.md 2.7,
+// 7.5, 7.8 step 7): a contact sticks (zero tangential relative velocity at the
+// contact point) inside the Coulomb disc and slides at its bound otherwise;
+// mu_k = 0 sliding and mu_s = 0 are frictionless exactly; a contact through a
+// sheared periodic boundary behaves as the same contact inside the box; the
+// result does not depend on the numbering of the segments.
+#include "lammps_fixture.h"
+
+#include "atom_vec_fiberseg.h"
+#include "domain.h"
+#include "fiber_quaternion.h"
+#include "fiber_segment_contact.h"
+
+#include <algorithm>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace FiberTest;
+
+namespace {
+// pressing force, and its contact law F e^(-a h): equilibrium gap ln(F/push)/a
+const double PUSH = 0.5, FN = 50.0, AN = 200.0;
+const double GAP = 0.2 + std::log(FN / PUSH) / AN;
+
+struct Crossed {
+  double z1 = 10.0, x2 = 10.0, z2 = 10.0 + GAP, xz = 0.0, tangential = 0.1;
+  std::string coeff = "", extra = "", run = "run 0";
+};
+
+// rod 1 along x, rod 2 along y above it, pressed together along z, rod 2
+// pushed along x by 'tangential' (the force friction must transmit)
+void crossed_rods(Lammps &L, const std::string &name, const Crossed &c)
+{
+  const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+  write_data(tmp(name), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, c.z1},
+                               {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], c.x2, 10.3, c.z2}}, 1, c.xz);
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0 " + c.coeff +
+         "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 " + std::to_string(PUSH) +
+         "\nfix p2 two addforce " + std::to_string(c.tangential) + " 0 " + std::to_string(-PUSH) + "\n" + c.extra +
+         "\nfix move all fiber/inertialess eta0 1.0 scheme euler\n" + c.run);
+}
+
+// tangential velocity of rod 2 against rod 1 at the gap midpoint; 'shift' is
+// the lattice vector from rod 2's stored position to its touching image
+Eigen::Vector3d slip(Lammps &L, const Eigen::Vector3d &shift = Eigen::Vector3d::Zero(),
+                     const Eigen::Vector3d &image_velocity = Eigen::Vector3d::Zero())
+{
+  auto *atom = L.lmp->atom;
+  double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
+  const int i = L.local(1), j = L.local(2);
+  const Eigen::Vector3d xi(atom->x[i]), xj = Eigen::Vector3d(atom->x[j]) + shift;
+  const auto c = FiberNumerics::segment_contact(xi, FiberNumerics::quat_axis(q[i]), 1.0, xj,
+                                                FiberNumerics::quat_axis(q[j]), 1.0);
+  const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj);
+  const Eigen::Vector3d u = (Eigen::Vector3d(atom->v[j]) + image_velocity + Eigen::Vector3d(atom->omega[j]).cross(mid - xj)) -
+      (Eigen::Vector3d(atom->v[i]) + Eigen::Vector3d(atom->omega[i]).cross(mid - xi));
+  return u - c.n.dot(u) * c.n;
+}
+
+Eigen::Vector3d friction_on(Lammps &L, int tag)
+{
+  int dim;
+  double **ff = static_cast<double **>(L.lmp->force->pair->extract("ffriction", dim));
+  const int i = L.local(tag);
+  return ff ? Eigen::Vector3d(ff[i][0], ff[i][1], ff[i][2]) : Eigen::Vector3d::Zero();
+}
+}    // namespace
+
+TEST(Friction, StickHoldsTheContactPoint)
+{
+  // without friction the push makes rod 2 slide over rod 1
+  Lammps L0;
+  crossed_rods(L0, "stick0.data", Crossed());
+  const double free_slip = slip(L0).norm();
+  EXPECT_GT(free_slip, 1e-3);
+  // mu_s = 5: the contact sticks; the relative tangential velocity at the
+  // contact point is zero to round-off of the direct solve
+  Crossed c;
+  c.coeff = "5.0";
+  Lammps L;
+  crossed_rods(L, "stick.data", c);
+  auto *move = L.fix("move");
+  EXPECT_EQ(move->compute_vector(4), 1.0);    // sticking
+  EXPECT_EQ(move->compute_vector(5), 0.0);    // sliding
+  EXPECT_EQ(move->compute_vector(6), 1.0);    // one active-set pass
+  EXPECT_LT(move->compute_vector(7), 1e-13);
+  EXPECT_EQ(move->compute_vector(8), 1.0);    // one cluster
+  EXPECT_EQ(move->compute_vector(9), 2.0);    // of two segments
+  EXPECT_LT(slip(L).norm(), 1e-13 * free_slip);
+  // the friction pair is equal and opposite, tangential, inside the disc
+  const Eigen::Vector3d f1 = friction_on(L, 1), f2 = friction_on(L, 2);
+  EXPECT_LT((f1 + f2).norm(), 1e-15);
+  EXPECT_GT(f2.norm(), 1e-3);
+  EXPECT_LT(std::fabs(f2.z()), 1e-14);
+  EXPECT_LE(f2.norm(), 5.0 * PUSH * (1 + 1e-6));
+  EXPECT_LT(f2.x(), 0.0);    // it holds rod 2 back against its push
+}
+
+TEST(Friction, SlipAtTheCoulombBound)
+{
+  Crossed c;
+  c.coeff = "5.0";
+  Lammps Ls;
+  crossed_rods(Ls, "slip0.data", c);
+  const double needed = friction_on(Ls, 2).norm();
+  int dim;
+  double **fcon = static_cast<double **>(Ls.lmp->force->pair->extract("fcontact", dim));
+  const double fn = Eigen::Vector3d(fcon[Ls.local(2)]).norm();
+  ASSERT_NEAR(fn, PUSH, 1e-6);
+
+  // mu_s below needed / F_N: the contact slides; mu_k = 0: no friction
+  // force, and the velocities are those of the frictionless contact exactly
+  Lammps L0;
+  crossed_rods(L0, "slipf.data", Crossed());
+  c.coeff = std::to_string(0.5 * needed / fn);
+  Lammps L;
+  crossed_rods(L, "slip.data", c);
+  auto *move = L.fix("move");
+  EXPECT_EQ(move->compute_vector(4), 0.0);
+  EXPECT_EQ(move->compute_vector(5), 1.0);
+  EXPECT_EQ(move->compute_vector(6), 2.0);    // stick, then release
+  EXPECT_EQ(friction_on(L, 2).norm(), 0.0);
+  for (int tag : {1, 2})
+    for (int k = 0; k < 3; k++) {
+      EXPECT_EQ(L.lmp->atom->v[L.local(tag)][k], L0.lmp->atom->v[L0.local(tag)][k]);
+      EXPECT_EQ(L.lmp->atom->omega[L.local(tag)][k], L0.lmp->atom->omega[L0.local(tag)][k]);
+    }
+  // mu_k > 0: the kinetic force mu_k F_N, against the sliding
+  const double mus = 0.5 * needed / fn, muk = 0.25 * needed / fn;
+  c.coeff = std::to_string(mus) + " " + std::to_string(muk);
+  Lammps Lk;
+  crossed_rods(Lk, "slipk.data", c);
+  const Eigen::Vector3d fk = friction_on(Lk, 2);
+  EXPECT_NEAR(fk.norm(), std::stod(std::to_string(muk)) * fn, 1e-12);
+  EXPECT_LT(fk.dot(slip(Lk)), 0.0);
+  EXPECT_EQ(Lk.fix("move")->compute_vector(5), 1.0);
+}
+
+TEST(Friction, ContactThroughAShearedBoundary)
+{
+  // the same sticking pair in the middle of a sheared box and split across
+  // its z boundary (rod 2 stored at the bottom, its image touching rod 1 at
+  // the top, one tilt xz further along x): the same motion relative to the
+  // flow, which needs the image velocity gdot L_z of the contact partner
+  const std::string deform = "fix flow all deform 1 xz erate 1.0 remap v";
+  Crossed in;
+  in.coeff = "5.0";
+  in.extra = deform;
+  in.run = "run 1";
+  Crossed across = in;
+  across.xz = 3.0;
+  across.z1 = 19.95;
+  across.z2 = 19.95 + GAP - 20.0;
+  across.x2 = 10.0 - 3.0;
+  Crossed in_tilted = in;
+  in_tilted.xz = 3.0;
+  Lammps A, B;
+  crossed_rods(A, "le_in.data", in_tilted);
+  crossed_rods(B, "le_across.data", across);
+  auto *atom_a = A.lmp->atom, *atom_b = B.lmp->atom;
+  const auto *dom = B.lmp->domain;
+  ASSERT_NEAR(dom->h_rate[4], 20.0, 1e-12);    // gdot L_z
+  for (int tag : {1, 2}) {
+    const int ia = A.local(tag), ib = B.local(tag);
+    // velocity relative to the flow (U = gdot (z - zlo) along x)
+    const double ua = atom_a->v[ia][0] - (atom_a->x[ia][2] - A.lmp->domain->boxlo[2]);
+    const double ub = atom_b->v[ib][0] - (atom_b->x[ib][2] - dom->boxlo[2]);
+    EXPECT_NEAR(ua, ub, 1e-10) << tag;
+    for (int k = 1; k < 3; k++) EXPECT_NEAR(atom_a->v[ia][k], atom_b->v[ib][k], 1e-10) << tag;
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(atom_a->omega[ia][k], atom_b->omega[ib][k], 1e-10) << tag;
+  }
+  EXPECT_EQ(B.fix("move")->compute_vector(4), 1.0);
+  // the sticking holds at the image: zero slip with the image's velocity
+  const Eigen::Vector3d S(dom->xz, 0.0, dom->zprd);
+  EXPECT_LT(slip(B, S, Eigen::Vector3d(dom->h_rate[4], 0, 0)).norm(), 1e-12);
+}
+
+namespace {
+// rods in a small sheared box, dense enough for contacts; 'perm' renumbers them
+void rod_suspension(Lammps &L, const std::string &name, const std::string &coeff, int steps, bool reverse = false,
+                    int ntypes = 1)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int n = 40;
+  const double box = 4.0;
+  std::vector<std::vector<double>> atoms;
+  std::vector<Eigen::Vector3d> xs, ps;
+  while (static_cast<int>(atoms.size()) < n) {
+    // random placement without overlap (gap > b, minimum image; MODEL.md 7.7)
+    const Eigen::Vector3d p = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    const Eigen::Vector3d x(box * u(rng), box * u(rng), box * u(rng));
+    bool clear = true;
+    for (size_t k = 0; k < xs.size() && clear; k++) {
+      Eigen::Vector3d d = x - xs[k];
+      for (int c = 0; c < 3; c++) d[c] -= box * std::round(d[c] / box);
+      const auto sc = FiberNumerics::segment_contact(xs[k], ps[k], 1.0, xs[k] + d, p, 1.0);
+      clear = sc.d > 3 * 0.04;
+    }
+    if (!clear) continue;
+    xs.push_back(x);
+    ps.push_back(p);
+    const auto q = quat_from_axis(p[0], p[1], p[2]);
+    const double type = (ntypes > 1 && atoms.empty()) ? 1 : ntypes;
+    atoms.push_back({static_cast<double>(atoms.size() + 1), type, 0.04, 1.0, q[0], q[1], q[2], q[3], x[0], x[1], x[2]});
+  }
+  if (reverse) {
+    std::reverse(atoms.begin(), atoms.end());
+    for (int k = 0; k < n; k++) atoms[k][0] = n - k;    // fiber IDs follow the atom IDs
+  }
+  write_data(tmp(name), box, atoms, ntypes);
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
+         "\ncomm_modify cutoff 2.5\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n" + coeff +
+         "\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v flip yes"
+         "\nfix move all fiber/inertialess eta0 1.0 scheme ab2\ncompute P all pair fiber/friction"
+         "\nthermo_style custom step c_P[1] f_move[5] f_move[6]\nthermo 50\nrun " + std::to_string(steps));
+}
+}    // namespace
+
+TEST(Friction, ZeroStaticFrictionIsFrictionlessExactly)
+{
+  // mu_s = 0 builds no friction rows: with a friction solve present (mu_s > 0
+  // on the 1-1 pair, which has a single rod) the trajectory is bitwise that of
+  // pure repulsion
+  Lammps L0, L1;
+  rod_suspension(L0, "zero0.data", "pair_coeff * * scaled 900 20", 2000, false, 2);
+  rod_suspension(L1, "zero1.data", "pair_coeff * * scaled 900 20 0\npair_coeff 1 1 scaled 900 20 5", 2000, false, 2);
+  EXPECT_GT(L0.lmp->force->pair->pvector[0], 0.0);    // rods in contact
+  int dim;
+  ASSERT_NE(L1.lmp->force->pair->extract("ffriction", dim), nullptr);
+  EXPECT_EQ(L1.fix("move")->compute_vector(8), 0.0);    // no clusters
+  auto *a0 = L0.lmp->atom, *a1 = L1.lmp->atom;
+  for (int tag = 1; tag <= 40; tag++)
+    for (int k = 0; k < 3; k++) EXPECT_EQ(a0->x[L0.local(tag)][k], a1->x[L1.local(tag)][k]);
+}
+
+TEST(Friction, ResultDoesNotDependOnTheNumbering)
+{
+  // the same frictional suspension with the segments numbered backwards:
+  // contacts and bodies enter the cluster solve in another order
+  const std::string coeff = "pair_coeff * * scaled 900 20 20";
+  Lammps A, B;
+  rod_suspension(A, "num_a.data", coeff, 2000);
+  rod_suspension(B, "num_b.data", coeff, 2000, true);
+  auto *move = A.fix("move");
+  std::printf("[ numbering ] sticking %g sliding %g clusters %g\n", move->compute_vector(4), move->compute_vector(5),
+              move->compute_vector(8));
+  EXPECT_GT(move->compute_vector(4), 0.0);
+  EXPECT_EQ(move->compute_vector(4), B.fix("move")->compute_vector(4));
+  double worst = 0.0;
+  for (int tag = 1; tag <= 40; tag++)
+    for (int k = 0; k < 3; k++)
+      worst = std::max(worst, std::fabs(A.lmp->atom->x[A.local(tag)][k] - B.lmp->atom->x[B.local(41 - tag)][k]));
+  std::printf("[ numbering ] largest position difference %.3e\n", worst);
+  EXPECT_LT(worst, 1e-10);
+}
