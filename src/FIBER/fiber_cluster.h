@@ -53,22 +53,68 @@ struct ClusterContact {
   double fn;                      // normal force magnitude (bound of the Coulomb disc)
   double mu_s, mu_k;
   Eigen::Vector3d image_velocity; // velocity to add to b's (Lees-Edwards image of b), else 0
+  // > 0: the normal force is linearly implicit (MODEL.md 7.2), a compliant
+  // row n.(u_b - u_a) + c dF = 0 for the change dF of the normal force over
+  // the step, c = 1/(a dt F_N), clamped at F_N + dF >= 0; 0: explicit (fn is
+  // in the bodies' F, T and stays as it is)
+  double compliance = 0.0;
 };
 
 struct ContactState {
   bool stick;
   Eigen::Vector3d f;              // friction force on b (tangential)
   Eigen::Vector3d slip;           // tangential relative velocity of b against a
+  double dfn;                     // implicit normal force change (on b along n), 0 if explicit
+  bool separated;                 // implicit normal force clamped at zero
 };
 
 struct ClusterResult {
   std::vector<Eigen::Vector3d> Fc, Tc;    // constraint forces/torques on the bodies (hinges included)
   std::vector<ContactState> contacts;
-  int iterations = 0;                     // active-set passes
+  int iterations = 0;                     // active-set passes (factorisations)
   double residual = 0.0;                  // largest violation of the solved rows
   bool ok = true;                         // false: W was not positive definite
 };
 
+// The solver keeps its workspace between calls (no allocation once grown).
+// W is assembled block by block from the per-body pieces G M G^T; a dense
+// Cholesky serves small systems, a sparse LDL^T (AMD ordering) large ones.
+// Friction rows carry a relative regularisation of 1e-10 of their diagonal,
+// removed again by two steps of iterative refinement: sticking contacts in
+// excess of the degrees of freedom (several contacts between two stiff
+// fibers) then share the force instead of making W singular.
+class ClusterSolver {
+ public:
+  void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
+             const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
+             ClusterResult &out);
+  static constexpr int DENSE_MAX = 96;       // rows up to which W is factorised dense
+  static constexpr double REGULARISE = 1e-10;
+
+ private:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  struct Rows {                    // k constraint rows on bodies a and b (b < 0: on a only)
+    int a, b, k, off, src, kind;   // kind: 0 joint, 1 friction, 2 normal
+    Mat6 Ga, Gb, C;                // first k rows (C: k x k compliance)
+    Vec6 rhs;
+  };
+  std::vector<Rows> rows;
+  std::vector<Eigen::Matrix3d> Mt, Mr;
+  std::vector<std::vector<std::pair<int, bool>>> on_body;    // rows touching a body (false: Ga, true: Gb)
+  std::vector<Eigen::Matrix<double, 3, 2>> Tb;
+  std::vector<char> stick, pressed;
+  std::vector<Eigen::Vector3d> slip_force;
+  std::vector<double> dfn;
+  Eigen::VectorXd V0, V, Vk, g, gY, rhs, lam, Jv, reg;
+  Eigen::MatrixXd Wd;
+  void multiply_J(const Eigen::VectorXd &v, Eigen::VectorXd &out) const;
+  void add_Jt(const Eigen::VectorXd &l, Eigen::VectorXd &out) const;
+  void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
+  bool factor_solve(int nrow, int nb);
+};
+
+// one-call form (tests)
 void solve_cluster(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
                    const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
                    ClusterResult &out);

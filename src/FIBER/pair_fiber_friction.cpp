@@ -30,13 +30,16 @@ constexpr double MY_PI = 3.14159265358979323846;
 enum { CONSTANT = 0, SCALED = 1 };
 // default gap cutoff: a h_c = 20, force below e^-20 = 2e-9 of F (MODEL.md 2.6)
 constexpr double DEFAULT_AHC = 20.0;
+// normal implicit: contacts whose gap relaxation rate times dt exceeds this
+// get the implicit row; below it the explicit step errs by < (rate dt)^2 / 2
+constexpr double IMPLICIT_RATE_DT = 0.05;
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
-    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
     integrator(nullptr), fcontact(nullptr), nmax_contact(0), friction_clusters(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
@@ -89,7 +92,8 @@ void PairFiberFriction::allocate()
 
 void PairFiberFriction::settings(int narg, char **arg)
 {
-  const std::string usage = "; usage: pair_style fiber/friction [cutoff <h_c>] [exclude none|fiber]";
+  const std::string usage = "; usage: pair_style fiber/friction [cutoff <h_c>] [exclude none|fiber] "
+                            "[normal explicit|implicit]";
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Pair style fiber/friction keyword " + key + " needs a value" + usage);
@@ -104,6 +108,12 @@ void PairFiberFriction::settings(int narg, char **arg)
       else
         error->all(FLERR, fmt::format("Pair style fiber/friction exclude {} is unknown; allowed: none "
                                       "(default: only joined segments are excluded), fiber", arg[iarg + 1]));
+    } else if (key == "normal") {
+      if (strcmp(arg[iarg + 1], "explicit") == 0) normal_implicit = 0;
+      else if (strcmp(arg[iarg + 1], "implicit") == 0) normal_implicit = 1;
+      else
+        error->all(FLERR, fmt::format("Pair style fiber/friction normal {} is unknown; allowed: explicit "
+                                      "(default), implicit", arg[iarg + 1]));
     } else {
       error->all(FLERR, "Pair style fiber/friction keyword " + key + " is unknown" + usage);
     }
@@ -173,9 +183,11 @@ void PairFiberFriction::init_style()
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++)
       if (setflag[i][j] && mu_s[i][j] > 0.0) fric = true;
-  if (fric && !force->newton_pair)
-    error->all(FLERR, "Pair style fiber/friction with static friction (mu_s > 0) needs newton_pair on "
-                      "(each contact is recorded once, by the owner of its first segment)");
+  if ((fric || normal_implicit) && !force->newton_pair)
+    error->all(FLERR, fmt::format("Pair style fiber/friction with {} needs newton_pair on (each contact "
+                                  "is recorded once, by the owner of its first segment)",
+                                  fric ? "static friction (mu_s > 0)" : "normal implicit"));
+  fric = fric || normal_implicit;
   if (fric && !friction_clusters) friction_clusters = new FrictionClusters(lmp);
   if (!fric && friction_clusters) {
     delete friction_clusters;
@@ -299,13 +311,6 @@ void PairFiberFriction::compute(int eflag, int vflag)
         a /= b;
       }
       const double fn = F * std::exp(-a * h);
-      if (friction_clusters && mu_s[itype][jtype] > 0.0) {
-        // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
-        // centres of i and of the image j of the neighbor list
-        const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
-        friction_clusters->add_record(atom->tag[i], atom->tag[j], mol[i], mol[j], ra.data(), rb.data(),
-                                      c.n.data(), fn, mu_s[itype][jtype], mu_k[itype][jtype], dx.data());
-      }
       const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
       const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
       for (int k = 0; k < 3; k++) {
@@ -335,6 +340,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
       // relaxation rate of the gap, a F e^(-a h) m_n with the relative normal
       // mobility m_n of the two segments at the contact (MODEL.md 7.1): an
       // explicit step needs rate * dt < 2 (euler, heun), < 1 (ab2)
+      double rate_dt = 0.0;
       if (integrator) {
         const auto &mi = integrator->mobility(radius[i], halflen[i]);
         double mn = mi.mu_t_perp + (mi.mu_t_par - mi.mu_t_perp) * std::pow(pi.dot(c.n), 2);
@@ -344,9 +350,20 @@ void PairFiberFriction::compute(int eflag, int vflag)
         mn += mj.mu_t_perp + (mj.mu_t_par - mj.mu_t_perp) * std::pow(pj.dot(c.n), 2);
         lev = (c.t * pj).cross(c.n);
         mn += mj.mu_r_perp * lev.squaredNorm();
-        const double rate_dt = a * fn * mn * update->dt;
+        rate_dt = a * fn * mn * update->dt;
         fcontact[i][4] = std::max(fcontact[i][4], rate_dt);
         if (j < nlocal || newton_pair) fcontact[j][4] = std::max(fcontact[j][4], rate_dt);
+      }
+      // rows of the constraint solve: friction (mu_s > 0), and the linearly
+      // implicit normal force of stiff contacts, compliance 1/(a dt F_N)
+      const bool implicit_row = normal_implicit && rate_dt > IMPLICIT_RATE_DT;
+      if (friction_clusters && (mu_s[itype][jtype] > 0.0 || implicit_row)) {
+        // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
+        // centres of i and of the image j of the neighbor list
+        const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
+        friction_clusters->add_record(atom->tag[i], atom->tag[j], mol[i], mol[j], ra.data(), rb.data(),
+                                      c.n.data(), fn, mu_s[itype][jtype], mu_k[itype][jtype], dx.data(),
+                                      implicit_row ? 1.0 / (a * update->dt * fn) : 0.0);
       }
       fcontact[i][3] += 1.0;
       if (j < nlocal || newton_pair) fcontact[j][3] += 1.0;
@@ -453,6 +470,7 @@ void PairFiberFriction::write_restart_settings(FILE *fp)
 {
   fwrite(&hcut_global, sizeof(double), 1, fp);
   fwrite(&exclude_fiber, sizeof(int), 1, fp);
+  fwrite(&normal_implicit, sizeof(int), 1, fp);
 }
 
 void PairFiberFriction::read_restart_settings(FILE *fp)
@@ -460,7 +478,9 @@ void PairFiberFriction::read_restart_settings(FILE *fp)
   if (comm->me == 0) {
     utils::sfread(FLERR, &hcut_global, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &exclude_fiber, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &normal_implicit, sizeof(int), 1, fp, nullptr, error);
   }
   MPI_Bcast(&hcut_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&exclude_fiber, 1, MPI_INT, 0, world);
+  MPI_Bcast(&normal_implicit, 1, MPI_INT, 0, world);
 }

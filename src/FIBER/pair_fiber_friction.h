@@ -46,6 +46,7 @@ class PairFiberFriction : public Pair {
   double **Fcoef, **acoef, **hcut, **mu_s, **mu_k;
   double hcut_global;    // < 0: default 20/a (force below 2e-9 F)
   int exclude_fiber;     // 1: no contacts between segments of one fiber
+  int normal_implicit;   // 1: linearly implicit normal force of stiff contacts (MODEL.md 7.2)
   bool scaled;           // some type pair uses the scaled law
   double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff

@@ -26,8 +26,9 @@ using namespace LAMMPS_NS;
 namespace {
 // contact record: 0 tag a, 1 tag b, 2 fiber a, 3 fiber b, 4-6 lever on a,
 // 7-9 lever on b (from its image's centre), 10-12 normal a -> b, 13 F_N,
-// 14 mu_s, 15 mu_k, 16-18 image of b minus a (centres)
-constexpr int NREC = 19;
+// 14 mu_s, 15 mu_k, 16-18 image of b minus a (centres), 19 compliance of
+// the implicit normal row (0: explicit normal force)
+constexpr int NREC = 20;
 // segment record: 0 tag, 1 fiber, 2 next tag (0: none), 3-5 x, 6-9 quat,
 // 10 half-length, 11 radius, 12-14 force, 15-17 torque, 18-21 rest rotation
 constexpr int NBODY = 22;
@@ -51,11 +52,12 @@ FrictionClusters::~FrictionClusters()
 }
 
 void FrictionClusters::add_record(tagint ta, tagint tb, tagint ma, tagint mb, const double *ra, const double *rb,
-                                  const double *n, double fn, double mu_s, double mu_k, const double *dx)
+                                  const double *n, double fn, double mu_s, double mu_k, const double *dx,
+                                  double compliance)
 {
   const double r[NREC] = {static_cast<double>(ta), static_cast<double>(tb), static_cast<double>(ma),
                           static_cast<double>(mb), ra[0], ra[1], ra[2], rb[0], rb[1], rb[2], n[0], n[1], n[2],
-                          fn, mu_s, mu_k, dx[0], dx[1], dx[2]};
+                          fn, mu_s, mu_k, dx[0], dx[1], dx[2], compliance};
   records.insert(records.end(), r, r + NREC);
 }
 
@@ -107,7 +109,7 @@ void FrictionClusters::prepare()
   auto slot = [this](double mol) {
     const tagint m = static_cast<tagint>(mol);
     if (m <= 0)
-      error->all(FLERR, "Pair fiber/friction with static friction needs a fiber ID (molecule) > 0 on "
+      error->all(FLERR, "Pair fiber/friction: friction and implicit normal rows need a fiber ID (molecule) > 0 on "
                         "every segment: fibers are the bodies of the friction clusters");
     if (static_cast<size_t>(m) >= fiber_slot.size()) {
       fiber_slot.resize(m + 1, -1);
@@ -237,7 +239,7 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
       const int jb = body_of(static_cast<tagint>(a[2]));
       if (jb < 0 || local_index[jb] < 0)
         error->one(FLERR, fmt::format("Pair fiber/friction: segment {} of a friction cluster has no joint "
-                                      "partner {} in the cluster", body_tags[k], static_cast<tagint>(a[2])));
+                                      "partner {} in the cluster", body_tags[by_cluster[k]], static_cast<tagint>(a[2])));
       const double *b = B + NBODY * body_order[jb];
       FiberNumerics::ClusterJoint J;
       J.a = k - kb0;
@@ -267,15 +269,16 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
       C.mu_s = r[14];
       C.mu_k = r[15];
       C.image_velocity = flow.Gamma * lattice_shift(cb[C.a].x + vec(r + 16) - cb[C.b].x);
+      C.compliance = r[19];
     }
-    FiberNumerics::solve_cluster(flow, cb, cj, cc, result);
+    solver.solve(flow, cb, cj, cc, result);
     if (!result.ok)
       error->all(FLERR, "Pair fiber/friction: the constraint system of a friction cluster is not positive "
                         "definite (degenerate segments, or two joints on one segment?)");
 
     // 4. our segments' constraint forces; friction forces and their virial
     for (int k = kb0; k < kb1; k++) {
-      const int m = atom->map(body_tags[k]);
+      const int m = atom->map(body_tags[by_cluster[k]]);
       if (m < 0 || m >= nlocal) continue;
       const int s = k - kb0;
       for (int d = 0; d < 3; d++) {
@@ -287,8 +290,11 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
     for (int q = kr0; q < kr1; q++) {
       const double *r = R + NREC * rec_by_cluster[q];
       const FiberNumerics::ContactState &st = result.contacts[q - kr0];
-      stats[st.stick ? 0 : 1] += 1.0;
-      const Eigen::Vector3d &fb = st.f, dx = vec(r + 16);
+      if (r[14] > 0.0) stats[st.stick ? 0 : 1] += 1.0;
+      if (r[19] > 0.0) stats[6] += 1.0;
+      // contact force on b from the solve: friction + change of an implicit
+      // normal force
+      const Eigen::Vector3d fb = st.f + st.dfn * vec(r + 10), dx = vec(r + 16);
       // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised (MODEL.md 5.4 c)
       if (rank0) {
         virial[0] += dx[0] * fb[0];
@@ -301,11 +307,11 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
       const int ma = atom->map(static_cast<tagint>(r[0])), mb = atom->map(static_cast<tagint>(r[1]));
       if (ma >= 0 && ma < nlocal) {
         for (int d = 0; d < 3; d++) ffric[ma][d] -= fb[d];
-        ffric[ma][3] += st.stick;
+        ffric[ma][3] += st.stick && r[14] > 0.0;
       }
       if (mb >= 0 && mb < nlocal) {
         for (int d = 0; d < 3; d++) ffric[mb][d] += fb[d];
-        ffric[mb][3] += st.stick;
+        ffric[mb][3] += st.stick && r[14] > 0.0;
       }
     }
     stats[2] = std::max(stats[2], static_cast<double>(result.iterations));

@@ -41,7 +41,7 @@ class FrictionClusters : protected Pointers {
   // the pair's force evaluation: forget, then record the contacts
   void clear_records() { records.clear(); }
   void add_record(tagint ta, tagint tb, tagint ma, tagint mb, const double *ra, const double *rb,
-                  const double *n, double fn, double mu_s, double mu_k, const double *dx);
+                  const double *n, double fn, double mu_s, double mu_k, const double *dx, double compliance);
 
   // 1: gather the records and find the clusters (before the joint solve,
   // which then skips clustered fibers), 2-4: solve them
@@ -54,11 +54,13 @@ class FrictionClusters : protected Pointers {
   // contacts (for the contact stress and compute fiber/contact/atom)
   bool in_cluster(int i) const { return member[i] != 0; }
   double **cforce;      // nmax x 6: F, T
-  double **ffric;       // nmax x 4: friction force, number of sticking contacts
+  double **ffric;       // nmax x 4: contact force of the solve (friction and the change of
+                        // implicit normal forces), number of sticking contacts
   double virial[6];     // friction part of the contact virial (rank 0 holds it all)
   // 1 sticking, 2 sliding contacts, 3 active-set passes (max over clusters),
-  // 4 max residual, 5 clusters, 6 segments in the largest cluster
-  double stats[6];
+  // 4 max residual, 5 clusters, 6 segments in the largest cluster, 7 contacts
+  // with an implicit normal row
+  double stats[7];
 
  private:
   std::vector<double> records, all_records, bodies_local, all_bodies;
@@ -73,6 +75,7 @@ class FrictionClusters : protected Pointers {
   std::vector<FiberNumerics::ClusterContact> cc;
   std::vector<int> cc_record;
   FiberNumerics::ClusterResult result;
+  FiberNumerics::ClusterSolver solver;
 
   void allgather(const std::vector<double> &mine, std::vector<double> &all);
   int find(int s);

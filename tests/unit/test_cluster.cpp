@@ -213,3 +213,103 @@ TEST(Cluster, JointAcrossAShearedBoundary)
   }
   EXPECT_GT((r0.Fc[2] - r2.Fc[2]).norm(), 1.0);
 }
+
+TEST(Cluster, LongChainTakesTheSparsePathAndMatchesTheChainSolve)
+{
+  // 40 segments with implicit hinges: 234 rows, above the dense limit
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  std::vector<ChainLink> links;
+  std::vector<ClusterBody> bodies;
+  Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 0.3, 0.2).normalized()));
+  const Eigen::Quaterniond step(Eigen::AngleAxisd(0.15, Eigen::Vector3d(0.4, 1, 0).normalized()));
+  Eigen::Vector3d x(0, 0, 0);
+  for (int s = 0; s < 40; s++) {
+    const Eigen::Vector3d p = q * Eigen::Vector3d::UnitZ();
+    if (s > 0) x += links.back().p + p;
+    const Eigen::Vector3d F(0.01 * std::sin(s), 0.02 * std::cos(s), 0.0);
+    links.push_back({x, p, q, 1.0, segment_mobility(1.0, 10.0, 1.0), F, Eigen::Vector3d::Zero()});
+    bodies.push_back({x, p, 1.0, links.back().m, F, Eigen::Vector3d::Zero()});
+    q = (q * step).normalized();
+  }
+  const Eigen::Quaterniond rest(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));
+  std::vector<ChainJoint> joints(39, {rest, 3.0, 2.0});
+  std::vector<ClusterJoint> cj(39);
+  for (int k = 0; k < 39; k++) {
+    cj[k].a = k;
+    cj[k].b = k + 1;
+    set_hinge(cj[k], links[k].q, links[k + 1].q, rest, 3.0, 2.0, true, 0.01);
+  }
+  ASSERT_GT(6 * 39, ClusterSolver::DENSE_MAX);
+  ClusterResult r;
+  solve_cluster(flow, bodies, cj, {}, r);
+  ChainSolver solver;
+  std::vector<Eigen::Vector3d> Fc, Tc;
+  ChainDiagnostics d;
+  solver.solve(flow, links, joints, HingeMode::Implicit, 0.01, Fc, Tc, d);
+  for (int s = 0; s < 40; s++) {
+    EXPECT_LT((Fc[s] - r.Fc[s]).norm(), 1e-9 * (1 + Fc[s].norm())) << s;
+    EXPECT_LT((Tc[s] - r.Tc[s]).norm(), 1e-9 * (1 + Tc[s].norm())) << s;
+  }
+}
+
+TEST(Cluster, RedundantStickingContactsShareTheForce)
+{
+  // four sticking contacts between two bodies: 8 rows on 6 relative degrees
+  // of freedom (J M J^T singular). The regularised, refined solve holds every
+  // contact point and gives a finite, balanced force
+  std::vector<ClusterBody> bodies = {body({0, 0, 0}, {1, 0, 0}), body({0, 0, 0.2}, {1, 0, 0}, {0.3, 0.1, 0})};
+  std::vector<ClusterContact> c;
+  for (const double s : {-0.9, -0.3, 0.3, 0.9})
+    c.push_back({0, 1, {s, 0, 0.1}, {s, 0, -0.1}, {0, 0, 1}, 1.0, 50.0, 0.0, Eigen::Vector3d::Zero()});
+  ClusterResult r;
+  solve_cluster(still, bodies, {}, c, r);
+  ASSERT_TRUE(r.ok);
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (const auto &st : r.contacts) {
+    EXPECT_TRUE(st.stick);
+    EXPECT_LT(st.slip.norm(), 1e-12);
+    EXPECT_LT(st.f.norm(), 1.0);
+    total += st.f;
+  }
+  // internal forces: the pair's constraint forces cancel, and the friction on
+  // body 1 drags body 0 along (some of the push, not all of it)
+  EXPECT_LT((r.Fc[0] + r.Fc[1]).norm(), 1e-12);
+  EXPECT_LT((total + r.Fc[0]).norm(), 1e-12);
+  EXPECT_GT(total.norm(), 0.0);
+  EXPECT_LT(total.norm(), Eigen::Vector3d(0.3, 0.1, 0).norm());
+  EXPECT_LT(r.residual, 1e-12);
+}
+
+TEST(Cluster, ImplicitNormalForce)
+{
+  // a compliant normal row (MODEL.md 7.2): the force change dF and the gap
+  // rate hdot satisfy hdot + c dF = 0; a large compliance is the explicit
+  // force; pulling the bodies apart harder than F_N releases the contact
+  auto pressed = [](double compliance, double pull) {
+    // the explicit normal force F_N = 1 is in the bodies' forces and torques
+    std::vector<ClusterBody> b = {body({0, 0, 0}, {1, 0, 0}, {0, 0, -1}), body({0.3, 0.2, 0.2}, {0, 1, 0}, {0, 0, 1 + pull})};
+    std::vector<ClusterContact> c = {{0, 1, {0.3, 0, 0}, {0, -0.2, 0}, {0, 0, 1}, 1.0, 0.0, 0.0, Eigen::Vector3d::Zero()}};
+    b[0].T = c[0].ra.cross(Eigen::Vector3d(0, 0, -1));
+    b[1].T = c[0].rb.cross(Eigen::Vector3d(0, 0, 1));
+    c[0].compliance = compliance;
+    ClusterResult r;
+    solve_cluster(still, b, {}, c, r);
+    return r;
+  };
+  const ClusterResult r = pressed(3.0, -0.5);
+  ASSERT_FALSE(r.contacts[0].separated);
+  // hdot from the bodies' velocities at the contact: the residual of the row
+  EXPECT_LT(r.residual, 1e-14);
+  // pressed by 0.5 < F_N = 1 the gap opens and the force relaxes toward the
+  // load, F_N + dF = 0.5 + (F_N - 0.5)/(1 + rate dt): never past it
+  EXPECT_LT(r.contacts[0].dfn, 0.0);
+  EXPECT_GT(1.0 + r.contacts[0].dfn, 0.5);
+  const ClusterResult e = pressed(1e12, -0.5);
+  EXPECT_LT(std::fabs(e.contacts[0].dfn), 1e-9);
+  const ClusterResult s = pressed(1e-3, 5.0);    // a stiff contact pulled apart
+  EXPECT_TRUE(s.contacts[0].separated);
+  EXPECT_EQ(s.contacts[0].dfn, -1.0);
+  EXPECT_LT((s.Fc[1] + Eigen::Vector3d(0, 0, 1.0)).norm(), 1e-14);    // its normal force is removed
+  EXPECT_EQ(s.iterations, 2);
+}
