@@ -57,10 +57,19 @@ CONTACTS = SCRIPT.replace("comm_modify cutoff 2.5\n", "special_bonds lj 0.0 1.0 
     "run 3000", "run 1500")
 
 
-def write_fibers(path):
+# jointed fibers in frictional contact: clusters of fibers on several ranks,
+# solved by every rank (implicit hinges, implicit normal force, heun)
+FRICTION = FIBERS.replace("fix push all addforce 0.0 0.01 0.02\n", "").replace(
+    "comm_modify cutoff 11\n", "comm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\n"
+    "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 20 20\n").replace(
+    "fix move all fiber/inertialess eta0 1.0 scheme {scheme}", "fix move all fiber/inertialess eta0 1.0").replace(
+    "f_joint[1] f_joint[2]", "f_joint[1] f_joint[2] c_sig[13] f_move[5] f_move[6] f_move[9] f_move[10] f_move[11]")
+
+
+def write_fibers(path, nl3=3):
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     env = dict(os.environ, PYTHONPATH=os.path.join(repo, "python"))
-    subprocess.run([sys.executable, "-m", "lammps_fiber.build", "fibers", "--nseg", "5", "--rp", "30", "--nl3", "3",
+    subprocess.run([sys.executable, "-m", "lammps_fiber.build", "fibers", "--nseg", "5", "--rp", "30", "--nl3", str(nl3),
                     "--zeta", "2", "--theta", "0.3", "--phi", "0.2", "--seed", "4", "-o", path],
                    check=True, env=env, capture_output=True)
 
@@ -130,6 +139,15 @@ def main():
         out = run_scene(res, base, scene, dt_script,
                         lambda d: os.symlink(data, os.path.join(d, "fibers.data")))
         compare(res, scene, out, 20.0)
+    dense = os.path.join(base, "dense.data")
+    write_fibers(dense, nl3=15)
+    out = run_scene(res, base, "friction", FRICTION.format(steps=300, hinges="implicit", scheme="heun"),
+                    lambda d: os.symlink(dense, os.path.join(d, "fibers.data")))
+    compare(res, "friction", out, 20.0)
+    if 1 in out:
+        sig = out[1][1]
+        res.check(min(r[8] for r in sig) > 0 and min(r[9] for r in sig) > 0,
+                  "friction: sticking and sliding contacts present", str([r[8:10] for r in sig]))
     res.finish()
 
 
