@@ -5,6 +5,7 @@
 // mu_k = 0 sliding and mu_s = 0 are frictionless exactly; a contact through a
 // sheared periodic boundary behaves as the same contact inside the box; the
 // result does not depend on the numbering of the segments.
+#include "fiber_data.h"
 #include "lammps_fixture.h"
 
 #include "atom_vec_fiberseg.h"
@@ -256,4 +257,57 @@ TEST(Friction, ResultDoesNotDependOnTheNumbering)
       worst = std::max(worst, std::fabs(A.lmp->atom->x[A.local(tag)][k] - B.lmp->atom->x[B.local(41 - tag)][k]));
   std::printf("[ numbering ] largest position difference %.3e\n", worst);
   EXPECT_LT(worst, 1e-10);
+}
+
+namespace {
+// two straight 5-segment fibers crossing at their middle segments (atoms 3
+// and 8): fiber 1 along x, fiber 2 along y above it, the middle segments
+// pressed together and segment 8 pushed along x; implicit hinges
+void crossed_fibers(Lammps &L, const std::string &name, const std::string &coeff)
+{
+  const Eigen::Quaterniond qx = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+  const Eigen::Quaterniond qy = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+  write_fibers(tmp(name), 30.0, {{5, 1.0, 0.1, 0.0, 0.0, qx, {15, 15, 15}}, {5, 1.0, 0.1, 0.0, 0.0, qy, {15, 15, 15 + GAP}}});
+  L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp(name) +
+         "\nbond_coeff *\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
+         "pair_coeff * * 50.0 200.0 " + coeff + "\ngroup a id 3\ngroup b id 8\nfix p1 a addforce 0 0 0.5\n"
+         "fix p2 b addforce 0.1 0.05 -0.5\nfix move all fiber/inertialess eta0 1.0 scheme euler\n"
+         "fix joint all fiber/joint kappa 20\nrun 0");
+}
+}    // namespace
+
+TEST(Friction, JointedFibersInAClusterSlideAsTheChainSolveAndStick)
+{
+  // sliding with mu_k = 0: the cluster solve of the two fibers (joints,
+  // hinges) gives the velocities of the two separate chain solves
+  Lammps L0, Ls, Lk;
+  crossed_fibers(L0, "xf0.data", "");
+  crossed_fibers(Ls, "xfs.data", "1e-9");
+  EXPECT_EQ(Ls.fix("move")->compute_vector(5), 1.0);    // sliding
+  EXPECT_EQ(Ls.fix("move")->compute_vector(9), 10.0);   // one cluster of both fibers
+  double scale = 0.0, worst = 0.0;
+  for (int tag = 1; tag <= 10; tag++)
+    for (int k = 0; k < 3; k++) {
+      const double v0 = L0.lmp->atom->v[L0.local(tag)][k], w0 = L0.lmp->atom->omega[L0.local(tag)][k];
+      scale = std::max({scale, std::fabs(v0), std::fabs(w0)});
+      worst = std::max({worst, std::fabs(v0 - Ls.lmp->atom->v[Ls.local(tag)][k]),
+                        std::fabs(w0 - Ls.lmp->atom->omega[Ls.local(tag)][k])});
+    }
+  EXPECT_LT(worst, 1e-11 * scale);
+  // sticking: zero tangential relative velocity at the contact of 3 and 8,
+  // while the joints stay closed in velocity (residual) and the fibers move
+  crossed_fibers(Lk, "xfk.data", "10.0");
+  auto *move = Lk.fix("move");
+  EXPECT_EQ(move->compute_vector(4), 1.0);
+  EXPECT_LT(move->compute_vector(7), 1e-12 * scale);
+  auto *atom = Lk.lmp->atom;
+  double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
+  const int i = Lk.local(3), j = Lk.local(8);
+  const auto c = FiberNumerics::segment_contact(Eigen::Vector3d(atom->x[i]), FiberNumerics::quat_axis(q[i]), 1.0,
+                                                Eigen::Vector3d(atom->x[j]), FiberNumerics::quat_axis(q[j]), 1.0);
+  const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj);
+  const Eigen::Vector3d u = (Eigen::Vector3d(atom->v[j]) + Eigen::Vector3d(atom->omega[j]).cross(mid - Eigen::Vector3d(atom->x[j]))) -
+      (Eigen::Vector3d(atom->v[i]) + Eigen::Vector3d(atom->omega[i]).cross(mid - Eigen::Vector3d(atom->x[i])));
+  EXPECT_LT((u - c.n.dot(u) * c.n).norm(), 1e-12 * scale);
+  EXPECT_GT(Eigen::Vector3d(atom->v[Lk.local(1)]).norm(), 1e-3 * scale);    // fiber 1 is dragged along
 }
