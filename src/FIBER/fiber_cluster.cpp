@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 
 namespace FiberNumerics {
@@ -29,18 +30,33 @@ void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quate
 }
 
 namespace {
-// small blocks of at most 6 rows: on the stack, no allocation
-using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
 using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
-// the sparse factorisation and its storage, kept between calls
-struct SparseWork {
-  std::vector<Eigen::Triplet<double>> t;
-  Eigen::SparseMatrix<double> W;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
-};
-thread_local SparseWork sparse_work;
-thread_local Eigen::LLT<Eigen::MatrixXd> dense_llt;
+using Sparse = Eigen::SparseMatrix<double>;
 }    // namespace
+
+// the joint rows of one fiber: W_K = J_K M J_K^T + C_K and its factorisation
+struct ClusterSolver::Component {
+  std::vector<int> rows;    // indices into jrows
+  int n = 0;                // number of rows
+  bool dense = true;
+  Eigen::MatrixXd W;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  std::vector<Eigen::Triplet<double>> t;
+  Sparse Ws;
+  Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
+  Eigen::MatrixXd solve(const Eigen::MatrixXd &b) const { return dense ? Eigen::MatrixXd(llt.solve(b)) : Eigen::MatrixXd(ldlt.solve(b)); }
+};
+
+ClusterSolver::~ClusterSolver()
+{
+  for (Component *c : comps) delete c;
+}
+
+int ClusterSolver::find(int c)
+{
+  while (comp_parent[c] != c) c = comp_parent[c] = comp_parent[comp_parent[c]];
+  return c;
+}
 
 void ClusterSolver::mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const
 {
@@ -52,99 +68,27 @@ void ClusterSolver::mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &
   }
 }
 
-void ClusterSolver::multiply_J(const Eigen::VectorXd &v, Eigen::VectorXd &out) const
+/* G M of rows R on body s (G = Ga or Gb): the body's piece of J M */
+
+void ClusterSolver::piece(const Rows &R, bool side_b, int s, Eigen::Matrix<double, 6, 6> &GM) const
 {
-  for (const Rows &R : rows) {
-    Small r = R.Ga.topRows(R.k) * v.segment<6>(6 * R.a);
-    if (R.b >= 0) r += R.Gb.topRows(R.k) * v.segment<6>(6 * R.b);
-    out.segment(R.off, R.k) = r;
-  }
+  const Mat6 &G = side_b ? R.Gb : R.Ga;
+  GM.topLeftCorner(R.k, 3) = G.topLeftCorner(R.k, 3) * Mt[s];
+  GM.topRightCorner(R.k, 3) = G.topRightCorner(R.k, 3) * Mr[s];
 }
 
-void ClusterSolver::add_Jt(const Eigen::VectorXd &l, Eigen::VectorXd &out) const
+/* S_AA lam_A = b_A with the regularised friction diagonal and refinement */
+
+bool ClusterSolver::solve_active(int na)
 {
-  for (const Rows &R : rows) {
-    out.segment<6>(6 * R.a) += R.Ga.topRows(R.k).transpose() * l.segment(R.off, R.k);
-    if (R.b >= 0) out.segment<6>(6 * R.b) += R.Gb.topRows(R.k).transpose() * l.segment(R.off, R.k);
+  Eigen::LLT<Eigen::MatrixXd> llt(SA);
+  if (llt.info() != Eigen::Success) return false;
+  lamA = llt.solve(bA);
+  for (int it = 0; it < 2; it++) {
+    const Eigen::VectorXd r = bA - SA.selfadjointView<Eigen::Lower>() * lamA + regA.cwiseProduct(lamA);
+    lamA += llt.solve(r);
   }
-}
-
-/* W = J M J^T + C from the bodies' pieces, then lam = W^-1 rhs */
-
-bool ClusterSolver::factor_solve(int nrow, int nb)
-{
-  const bool dense = nrow <= DENSE_MAX;
-  if (dense) Wd.setZero(nrow, nrow);
-  auto &sw = sparse_work;
-  sw.t.clear();
-  Eigen::Matrix<double, 6, 6> GM;
-  for (int s = 0; s < nb; s++) {
-    for (const auto &e1 : on_body[s]) {
-      const Rows &R1 = rows[e1.first];
-      const Mat6 &G1 = e1.second ? R1.Gb : R1.Ga;
-      GM.topLeftCorner(R1.k, 3) = G1.topLeftCorner(R1.k, 3) * Mt[s];
-      GM.topRightCorner(R1.k, 3) = G1.topRightCorner(R1.k, 3) * Mr[s];
-      for (const auto &e2 : on_body[s]) {
-        const Rows &R2 = rows[e2.first];
-        if (!dense && R1.off < R2.off) continue;    // lower triangle only
-        const Mat6 &G2 = e2.second ? R2.Gb : R2.Ga;
-        const Block B = GM.topRows(R1.k) * G2.topRows(R2.k).transpose();
-        if (dense) {
-          Wd.block(R1.off, R2.off, R1.k, R2.k) += B;
-          continue;
-        }
-        for (int i = 0; i < R1.k; i++)
-          for (int j = 0; j < R2.k; j++)
-            if (R1.off + i >= R2.off + j) sw.t.emplace_back(R1.off + i, R2.off + j, B(i, j));
-      }
-    }
-  }
-  // compliances, and the regularisation of the friction rows
-  for (const Rows &R : rows) {
-    for (int i = 0; i < R.k; i++)
-      for (int j = 0; j <= i || (dense && j < R.k); j++) {
-        if (j >= R.k) break;
-        if (R.C(i, j) == 0.0) continue;
-        if (dense) Wd(R.off + i, R.off + j) += R.C(i, j);
-        else if (i >= j) sw.t.emplace_back(R.off + i, R.off + j, R.C(i, j));
-      }
-  }
-  // regularised diagonal D (friction rows), then two steps of iterative
-  // refinement toward W lam = rhs (the bias of D drops to O(|D W^-1|^3); in
-  // redundant directions lam stays bounded)
-  reg.setZero(nrow);
-  auto regularise = [&](auto &&diag) {
-    for (const Rows &R : rows)
-      if (R.kind == 1)
-        for (int i = 0; i < R.k; i++) {
-          double &d = diag(R.off + i);
-          reg(R.off + i) = REGULARISE * d;
-          d += reg(R.off + i);
-        }
-  };
-  // lam += (W + D)^-1 (rhs - W lam), W = (W + D) - D
-  auto refine = [&](auto &&factor, auto &&Wreg) {
-    lam = factor.solve(rhs);
-    for (int it = 0; it < 2; it++) {
-      const Eigen::VectorXd r = rhs - Wreg.template selfadjointView<Eigen::Lower>() * lam + reg.cwiseProduct(lam);
-      lam += factor.solve(r);
-    }
-  };
-
-
-  if (dense) {
-    regularise([&](int i) -> double & { return Wd(i, i); });
-    dense_llt.compute(Wd);
-    if (dense_llt.info() != Eigen::Success) return false;
-    refine(dense_llt, Wd);
-    return true;
-  }
-  sw.W.resize(nrow, nrow);
-  sw.W.setFromTriplets(sw.t.begin(), sw.t.end());
-  regularise([&](int i) -> double & { return sw.W.coeffRef(i, i); });
-  sw.ldlt.compute(sw.W);
-  if (sw.ldlt.info() != Eigen::Success) return false;
-  refine(sw.ldlt, sw.W);
+  (void) na;
   return true;
 }
 
@@ -153,6 +97,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
                           ClusterResult &out)
 {
   const int nb = static_cast<int>(bodies.size()), nc = static_cast<int>(contacts.size()), nv = 6 * nb;
+  const int nj = static_cast<int>(joints.size());
   // mobilities and free velocities (MODEL.md 2.4); explicit hinge torques are
   // known torques (+Y on a, -Y on b)
   Mt.resize(nb);
@@ -188,100 +133,251 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, false});
   out.ok = true;
   out.residual = 0.0;
-  on_body.resize(nb);
+  out.iterations = 0;
 
+  // components of the joint graph (fibers)
+  comp_parent.resize(nb);
+  for (int s = 0; s < nb; s++) comp_parent[s] = s;
+  for (const ClusterJoint &J : joints) {
+    const int ra = find(J.a), rb = find(J.b);
+    if (ra != rb) comp_parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  body_comp.assign(nb, -1);
+  std::vector<int> &root_comp = active_index;    // scratch
+  root_comp.assign(nb, -1);
+  int ncomp = 0;
+  for (const ClusterJoint &J : joints) {
+    const int r = find(J.a);
+    if (root_comp[r] < 0) root_comp[r] = ncomp++;
+  }
+  for (int s = 0; s < nb; s++)
+    if (root_comp[find(s)] >= 0) body_comp[s] = root_comp[find(s)];
+  while (static_cast<int>(comps.size()) < ncomp) comps.push_back(new Component);
+  for (int K = 0; K < ncomp; K++) {
+    comps[K]->rows.clear();
+    comps[K]->n = 0;
+  }
+
+  // joint rows: 3, or 6 with implicit hinges; offsets within the component
+  jrows.resize(nj);
+  jbody.resize(nb);
+  cbody.resize(nb);
+  for (int s = 0; s < nb; s++) {
+    jbody[s].clear();
+    cbody[s].clear();
+  }
+  for (int k = 0; k < nj; k++) {
+    const ClusterJoint &J = joints[k];
+    const ClusterBody &A = bodies[J.a], &B = bodies[J.b];
+    Rows &R = jrows[k];
+    Component &Kc = *comps[body_comp[J.a]];
+    R.a = J.a;
+    R.b = J.b;
+    R.k = J.implicit ? 6 : 3;
+    R.off = Kc.n;
+    R.src = k;
+    R.kind = 0;
+    R.Ga.setZero();
+    R.Gb.setZero();
+    R.C.setZero();
+    R.rhs.setZero();
+    // (v_a + w_a x l p_a) - (v_b - w_b x l p_b + u_img) = 0
+    R.Ga.block<3, 3>(0, 0).setIdentity();
+    R.Ga.block<3, 3>(0, 3) = -A.l * cross_matrix(A.p);
+    R.Gb.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
+    R.Gb.block<3, 3>(0, 3) = -B.l * cross_matrix(B.p);
+    R.rhs.head<3>() = J.image_velocity;
+    if (J.implicit) {
+      // omega_a - omega_b + C Y^(n+1) = C Y^n (MODEL.md 7.2)
+      R.Ga.block<3, 3>(3, 3).setIdentity();
+      R.Gb.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
+      R.C.block<3, 3>(3, 3) = J.C;
+      R.rhs.tail<3>() = J.C * J.Y;
+    }
+    Kc.n += R.k;
+    Kc.rows.push_back(k);
+    jbody[J.a].emplace_back(k, false);
+    jbody[J.b].emplace_back(k, true);
+  }
+  // factorise every component once: W_K = J_K M J_K^T + C_K
+  Eigen::Matrix<double, 6, 6> GM;
+  for (int K = 0; K < ncomp; K++) {
+    Component &Kc = *comps[K];
+    Kc.dense = Kc.n <= COMP_DENSE_MAX;
+    if (Kc.dense) Kc.W.setZero(Kc.n, Kc.n);
+    Kc.t.clear();
+    for (const int k : Kc.rows) {
+      const Rows &R1 = jrows[k];
+      for (const int s : {R1.a, R1.b})
+        for (const auto &e2 : jbody[s]) {
+          const Rows &R2 = jrows[e2.first];
+          if (!Kc.dense && R1.off < R2.off) continue;    // lower triangle only
+          piece(R1, s == R1.b, s, GM);
+          const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> Bk =
+              GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose();
+          if (Kc.dense) Kc.W.block(R1.off, R2.off, R1.k, R2.k) += Bk;
+          else
+            for (int i = 0; i < R1.k; i++)
+              for (int j = 0; j < R2.k; j++)
+                if (R1.off + i >= R2.off + j) Kc.t.emplace_back(R1.off + i, R2.off + j, Bk(i, j));
+        }
+      for (int i = 0; i < R1.k; i++)
+        for (int j = 0; j < R1.k; j++) {
+          if (R1.C(i, j) == 0.0) continue;
+          if (Kc.dense) Kc.W(R1.off + i, R1.off + j) += R1.C(i, j);
+          else if (i >= j) Kc.t.emplace_back(R1.off + i, R1.off + j, R1.C(i, j));
+        }
+    }
+    bool ok;
+    if (Kc.dense) {
+      Kc.llt.compute(Kc.W);
+      ok = Kc.llt.info() == Eigen::Success;
+    } else {
+      Kc.Ws.resize(Kc.n, Kc.n);
+      Kc.Ws.setFromTriplets(Kc.t.begin(), Kc.t.end());
+      Kc.ldlt.compute(Kc.Ws);
+      ok = Kc.ldlt.info() == Eigen::Success;
+    }
+    if (!ok) {
+      out.ok = false;
+      return;
+    }
+  }
+
+  // contact rows, all candidates: implicit normals (1) and friction (2)
+  crows.clear();
+  crow_normal.assign(nc, -1);
+  crow_friction.assign(nc, -1);
+  int ncr = 0;
   auto fold = [](Rows &R) {    // a contact of a body with its own image
     if (R.a == R.b) {
       R.Ga += R.Gb;
+      R.Gb.setZero();
       R.b = -1;
     }
   };
+  for (int c = 0; c < nc; c++) {
+    const ClusterContact &C = contacts[c];
+    Rows R;
+    R.a = C.a;
+    R.b = C.b;
+    R.src = c;
+    R.Ga.setZero();
+    R.Gb.setZero();
+    R.C.setZero();
+    R.rhs.setZero();
+    if (C.compliance > 0.0) {
+      // n.[(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] + c dF = 0
+      Rows N = R;
+      N.k = 1;
+      N.off = ncr;
+      N.kind = 2;
+      N.Gb.block<1, 3>(0, 0) = C.n.transpose();
+      N.Gb.block<1, 3>(0, 3) = -C.n.transpose() * cross_matrix(C.rb);
+      N.Ga.block<1, 3>(0, 0) = -C.n.transpose();
+      N.Ga.block<1, 3>(0, 3) = C.n.transpose() * cross_matrix(C.ra);
+      N.C(0, 0) = C.compliance;
+      N.rhs(0) = -C.n.dot(C.image_velocity);
+      fold(N);
+      crow_normal[c] = static_cast<int>(crows.size());
+      crows.push_back(N);
+      ncr += 1;
+    }
+    if (C.mu_s > 0.0) {
+      // T^T [(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] = 0
+      const Eigen::Matrix<double, 2, 3> Tt = Tb[c].transpose();
+      Rows F = R;
+      F.k = 2;
+      F.off = ncr;
+      F.kind = 1;
+      F.Gb.block<2, 3>(0, 0) = Tt;
+      F.Gb.block<2, 3>(0, 3) = -Tt * cross_matrix(C.rb);
+      F.Ga.block<2, 3>(0, 0) = -Tt;
+      F.Ga.block<2, 3>(0, 3) = Tt * cross_matrix(C.ra);
+      F.rhs.head<2>() = -Tt * C.image_velocity;
+      fold(F);
+      crow_friction[c] = static_cast<int>(crows.size());
+      crows.push_back(F);
+      ncr += 2;
+    }
+  }
+  const int nrc = static_cast<int>(crows.size());
+  for (int r = 0; r < nrc; r++) {
+    cbody[crows[r].a].emplace_back(r, false);
+    if (crows[r].b >= 0) cbody[crows[r].b].emplace_back(r, true);
+  }
+
+  // couplings of contact rows to the components of their bodies:
+  // B = J_K M J_r^T (n_K x k), Y = W_K^-1 B
+  couplings.clear();
+  comp_couplings.resize(ncomp);
+  for (int K = 0; K < ncomp; K++) comp_couplings[K].clear();
+  crow_couplings.resize(nrc);
+  size_t used = 0;
+  for (int r = 0; r < nrc; r++) {
+    crow_couplings[r].clear();
+    const Rows &R = crows[r];
+    for (int side = 0; side < 2; side++) {
+      const int s = side ? R.b : R.a;
+      if (s < 0 || body_comp[s] < 0) continue;
+      const int K = body_comp[s];
+      int cp = -1;
+      for (const int q : crow_couplings[r])
+        if (couplings[q].comp == K) cp = q;
+      if (cp < 0) {
+        cp = static_cast<int>(couplings.size());
+        couplings.push_back({K, r, used});
+        used += 2 * static_cast<size_t>(comps[K]->n) * R.k;
+        if (pool.size() < used) pool.resize(2 * used);
+        Eigen::Map<Eigen::MatrixXd>(pool.data() + couplings[cp].pool, comps[K]->n, R.k).setZero();
+        crow_couplings[r].push_back(cp);
+        comp_couplings[K].push_back(cp);
+      }
+      Eigen::Map<Eigen::MatrixXd> B(pool.data() + couplings[cp].pool, comps[K]->n, R.k);
+      for (const auto &e : jbody[s]) {
+        const Rows &Rj = jrows[e.first];
+        piece(Rj, e.second, s, GM);
+        B.block(Rj.off, 0, Rj.k, R.k) += GM.topRows(Rj.k) * (side ? R.Gb : R.Ga).topRows(R.k).transpose();
+      }
+    }
+  }
+  for (const Coupling &cp : couplings) {
+    const int n = comps[cp.comp]->n, k = crows[cp.row].k;
+    const Eigen::Map<const Eigen::MatrixXd> B(pool.data() + cp.pool, n, k);
+    Eigen::Map<Eigen::MatrixXd>(pool.data() + cp.pool + static_cast<size_t>(n) * k, n, k) = comps[cp.comp]->solve(B);
+  }
+  // Schur complement over all candidate contact rows (lower triangle):
+  // S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K
+  S.setZero(ncr, ncr);
+  for (int s = 0; s < nb; s++)
+    for (const auto &e1 : cbody[s]) {
+      const Rows &R1 = crows[e1.first];
+      piece(R1, e1.second, s, GM);
+      for (const auto &e2 : cbody[s]) {
+        const Rows &R2 = crows[e2.first];
+        if (R1.off < R2.off) continue;
+        S.block(R1.off, R2.off, R1.k, R2.k) += GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose();
+      }
+    }
+  for (const Rows &R : crows) S.block(R.off, R.off, R.k, R.k) += R.C.topLeftCorner(R.k, R.k);
+  for (int K = 0; K < ncomp; K++) {
+    const int n = comps[K]->n;
+    for (const int q1 : comp_couplings[K])
+      for (const int q2 : comp_couplings[K]) {
+        const Rows &R1 = crows[couplings[q1].row], &R2 = crows[couplings[q2].row];
+        if (R1.off < R2.off) continue;
+        const Eigen::Map<const Eigen::MatrixXd> B1(pool.data() + couplings[q1].pool, n, R1.k);
+        const Eigen::Map<const Eigen::MatrixXd> Y2(pool.data() + couplings[q2].pool + static_cast<size_t>(n) * R2.k, n, R2.k);
+        S.block(R1.off, R2.off, R1.k, R2.k) -= B1.transpose() * Y2;
+      }
+  }
+
+  zK.resize(ncomp);
+  active.resize(nrc);
+  lamc.setZero(ncr);
+  bc.resize(ncr);
   for (int pass = 0; pass <= 2 * nc; pass++) {
-    // rows: joints (3, or 6 with implicit hinges), implicit normals (1),
-    // sticking contacts (2)
-    rows.clear();
-    int off = 0;
-    for (size_t k = 0; k < joints.size(); k++) {
-      const ClusterJoint &J = joints[k];
-      const ClusterBody &A = bodies[J.a], &B = bodies[J.b];
-      Rows R;
-      R.a = J.a;
-      R.b = J.b;
-      R.k = J.implicit ? 6 : 3;
-      R.off = off;
-      R.src = static_cast<int>(k);
-      R.kind = 0;
-      R.Ga.setZero();
-      R.Gb.setZero();
-      R.C.setZero();
-      R.rhs.setZero();
-      // (v_a + w_a x l p_a) - (v_b - w_b x l p_b + u_img) = 0
-      R.Ga.block<3, 3>(0, 0).setIdentity();
-      R.Ga.block<3, 3>(0, 3) = -A.l * cross_matrix(A.p);
-      R.Gb.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
-      R.Gb.block<3, 3>(0, 3) = -B.l * cross_matrix(B.p);
-      R.rhs.head<3>() = J.image_velocity;
-      if (J.implicit) {
-        // omega_a - omega_b + C Y^(n+1) = C Y^n (MODEL.md 7.2)
-        R.Ga.block<3, 3>(3, 3).setIdentity();
-        R.Gb.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
-        R.C.block<3, 3>(3, 3) = J.C;
-        R.rhs.tail<3>() = J.C * J.Y;
-      }
-      rows.push_back(R);
-      off += R.k;
-    }
-    for (int c = 0; c < nc; c++) {
-      const ClusterContact &C = contacts[c];
-      if (!pressed[c] && !stick[c]) continue;
-      Rows R;
-      R.a = C.a;
-      R.b = C.b;
-      R.src = c;
-      R.Ga.setZero();
-      R.Gb.setZero();
-      R.C.setZero();
-      R.rhs.setZero();
-      if (pressed[c]) {
-        // n.[(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] + c dF = 0
-        R.k = 1;
-        R.off = off;
-        R.kind = 2;
-        R.Gb.block<1, 3>(0, 0) = C.n.transpose();
-        R.Gb.block<1, 3>(0, 3) = -C.n.transpose() * cross_matrix(C.rb);
-        R.Ga.block<1, 3>(0, 0) = -C.n.transpose();
-        R.Ga.block<1, 3>(0, 3) = C.n.transpose() * cross_matrix(C.ra);
-        R.C(0, 0) = C.compliance;
-        R.rhs(0) = -C.n.dot(C.image_velocity);
-        fold(R);
-        rows.push_back(R);
-        off += 1;
-      }
-      if (stick[c]) {
-        // T^T [(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] = 0
-        const Eigen::Matrix<double, 2, 3> Tt = Tb[c].transpose();
-        Rows F;
-        F.a = C.a;
-        F.b = C.b;
-        F.src = c;
-        F.k = 2;
-        F.off = off;
-        F.kind = 1;
-        F.Ga.setZero();
-        F.Gb.setZero();
-        F.C.setZero();
-        F.rhs.setZero();
-        F.Gb.block<2, 3>(0, 0) = Tt;
-        F.Gb.block<2, 3>(0, 3) = -Tt * cross_matrix(C.rb);
-        F.Ga.block<2, 3>(0, 0) = -Tt;
-        F.Ga.block<2, 3>(0, 3) = Tt * cross_matrix(C.ra);
-        F.rhs.head<2>() = -Tt * C.image_velocity;
-        fold(F);
-        rows.push_back(F);
-        off += 2;
-      }
-    }
-    const int nrow = off;
+    out.iterations = pass + 1;
     // known forces: explicit hinges, kinetic forces of sliding contacts, and
     // the removal of the normal force of separated implicit contacts
     g = gY;
@@ -298,56 +394,111 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     }
     mobility_times(g, Vk);
     Vk += V0;
-    out.iterations = pass + 1;
-    if (nrow == 0) {
-      V = Vk;
-      break;
+    auto row_times = [&](const Rows &R, const Eigen::VectorXd &v) {
+      Small r = R.Ga.topRows(R.k) * v.segment<6>(6 * R.a);
+      if (R.b >= 0) r += R.Gb.topRows(R.k) * v.segment<6>(6 * R.b);
+      return r;
+    };
+    // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk)
+    for (int K = 0; K < ncomp; K++) {
+      Eigen::VectorXd b(comps[K]->n);
+      for (const int k : comps[K]->rows) b.segment(jrows[k].off, jrows[k].k) = jrows[k].rhs.head(jrows[k].k) - row_times(jrows[k], Vk);
+      zK[K] = comps[K]->solve(b);
     }
-    for (int s = 0; s < nb; s++) on_body[s].clear();
-    for (size_t r = 0; r < rows.size(); r++) {
-      on_body[rows[r].a].emplace_back(static_cast<int>(r), false);
-      if (rows[r].b >= 0) on_body[rows[r].b].emplace_back(static_cast<int>(r), true);
+    // contacts: b_c = rhs_c - J_c Vk - sum_K B_K^T z_K, then S_AA lam_A = b_A
+    int na = 0;
+    for (int r = 0; r < nrc; r++) {
+      const Rows &R = crows[r];
+      active[r] = R.kind == 2 ? pressed[R.src] : stick[R.src];
+      Small b = R.rhs.head(R.k) - row_times(R, Vk);
+      for (const int q : crow_couplings[r]) {
+        const Coupling &cp = couplings[q];
+        b -= Eigen::Map<const Eigen::MatrixXd>(pool.data() + cp.pool, comps[cp.comp]->n, R.k).transpose() * zK[cp.comp];
+      }
+      bc.segment(R.off, R.k) = b;
+      if (active[r]) na += R.k;
     }
-    Jv.resize(nrow);
-    multiply_J(Vk, Jv);
-    rhs.resize(nrow);
-    for (const Rows &R : rows) rhs.segment(R.off, R.k) = R.rhs.head(R.k);
-    rhs -= Jv;
-    if (!factor_solve(nrow, nb)) {
-      out.ok = false;
-      V = Vk;
-      break;
+    lamc.setZero();
+    if (na > 0) {
+      SA.resize(na, na);
+      bA.resize(na);
+      regA.setZero(na);
+      active_index.assign(ncr, -1);
+      int o = 0;
+      for (int r = 0; r < nrc; r++)
+        if (active[r])
+          for (int i = 0; i < crows[r].k; i++) active_index[crows[r].off + i] = o++;
+      for (int i = 0; i < ncr; i++) {
+        if (active_index[i] < 0) continue;
+        bA(active_index[i]) = bc(i);
+        for (int j = 0; j <= i; j++)
+          if (active_index[j] >= 0) SA(active_index[i], active_index[j]) = S(i, j);
+      }
+      for (int r = 0; r < nrc; r++)
+        if (active[r] && crows[r].kind == 1)
+          for (int i = 0; i < 2; i++) {
+            const int a = active_index[crows[r].off + i];
+            regA(a) = REGULARISE * SA(a, a);
+            SA(a, a) += regA(a);
+          }
+      if (!solve_active(na)) {
+        out.ok = false;
+        V = Vk;
+        break;
+      }
+      for (int i = 0; i < ncr; i++)
+        if (active_index[i] >= 0) lamc(i) = lamA(active_index[i]);
     }
+    // joints: lam_K = z_K - sum Y_K lam_r over the active contact rows
+    for (int K = 0; K < ncomp; K++)
+      for (const int q : comp_couplings[K]) {
+        const Coupling &cp = couplings[q];
+        const Rows &R = crows[cp.row];
+        if (!active[cp.row]) continue;
+        const int n = comps[K]->n;
+        zK[K] -= Eigen::Map<const Eigen::MatrixXd>(pool.data() + cp.pool + static_cast<size_t>(n) * R.k, n, R.k) *
+            lamc.segment(R.off, R.k);
+      }
+    // generalised constraint forces and the velocities
     Eigen::VectorXd gl = Eigen::VectorXd::Zero(nv);
-    add_Jt(lam, gl);
+    auto add_force = [&](const Rows &R, const Small &l) {
+      gl.segment<6>(6 * R.a) += R.Ga.topRows(R.k).transpose() * l;
+      if (R.b >= 0) gl.segment<6>(6 * R.b) += R.Gb.topRows(R.k).transpose() * l;
+    };
+    for (const Rows &R : jrows) add_force(R, zK[body_comp[R.a]].segment(R.off, R.k));
+    for (int r = 0; r < nrc; r++)
+      if (active[r]) add_force(crows[r], lamc.segment(crows[r].off, crows[r].k));
     g += gl;
     mobility_times(gl, V);
     V += Vk;
-    multiply_J(V, Jv);
     double res = 0.0;
-    for (const Rows &R : rows) {
-      const Small r = Jv.segment(R.off, R.k) + R.C.topLeftCorner(R.k, R.k) * lam.segment(R.off, R.k) -
-          R.rhs.head(R.k);
-      res = std::max(res, r.cwiseAbs().maxCoeff());
+    for (const Rows &R : jrows) {
+      const Small l = zK[body_comp[R.a]].segment(R.off, R.k);
+      res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
+    }
+    for (int r = 0; r < nrc; r++) {
+      if (!active[r]) continue;
+      const Rows &R = crows[r];
+      const Small l = lamc.segment(R.off, R.k);
+      res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
     }
     out.residual = res;
 
     // active set: implicit normals that would pull separate; sticking
     // contacts outside the Coulomb disc start to slide (never back in a step)
     bool changed = false;
-    for (const Rows &R : rows)
-      if (R.kind == 2) {
-        dfn[R.src] = lam(R.off);
-        if (contacts[R.src].fn + dfn[R.src] < 0.0) {
-          pressed[R.src] = 0;
+    for (int c = 0; c < nc; c++)
+      if (crow_normal[c] >= 0 && pressed[c]) {
+        dfn[c] = lamc(crows[crow_normal[c]].off);
+        if (contacts[c].fn + dfn[c] < 0.0) {
+          pressed[c] = 0;
           changed = true;
         }
       }
-    for (const Rows &R : rows) {
-      if (R.kind != 1) continue;
-      const int c = R.src;
+    for (int c = 0; c < nc; c++) {
+      if (crow_friction[c] < 0 || !stick[c]) continue;
       const ClusterContact &C = contacts[c];
-      const Eigen::Vector3d f = Tb[c] * lam.segment<2>(R.off);
+      const Eigen::Vector3d f = Tb[c] * lamc.segment<2>(crows[crow_friction[c]].off);
       out.contacts[c].f = f;
       const double fnow = C.compliance > 0.0 ? (pressed[c] ? C.fn + dfn[c] : 0.0) : C.fn;
       if (f.norm() > C.mu_s * fnow) {

@@ -76,42 +76,65 @@ struct ClusterResult {
   bool ok = true;                         // false: W was not positive definite
 };
 
-// The solver keeps its workspace between calls (no allocation once grown).
-// W is assembled block by block from the per-body pieces G M G^T; a dense
-// Cholesky serves small systems, a sparse LDL^T (AMD ordering) large ones.
-// Friction rows carry a relative regularisation of 1e-10 of their diagonal,
-// removed again by two steps of iterative refinement: sticking contacts in
-// excess of the degrees of freedom (several contacts between two stiff
-// fibers) then share the force instead of making W singular.
+// The solver keeps its workspace between calls (little allocation once
+// grown). The joint rows split into components (fibers: bodies linked by
+// joints), each factorised once per call (dense Cholesky up to COMP_DENSE_MAX
+// rows, else sparse LDL^T). The contact rows (implicit normals, friction) are
+// solved on the Schur complement S = W_cc - W_cj W_jj^-1 W_jc, built once for
+// all candidate rows; each active-set pass then factorises only the rows of S
+// that are active (dense up to SCHUR_DENSE_MAX rows, else sparse) and back-
+// substitutes the joints. Friction rows carry a relative regularisation of
+// 1e-10 of their diagonal, removed again by two steps of iterative
+// refinement: sticking contacts in excess of the degrees of freedom (several
+// contacts between two stiff fibers) share the force instead of making S
+// singular.
 class ClusterSolver {
  public:
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out);
-  static constexpr int DENSE_MAX = 96;       // rows up to which W is factorised dense
+  static constexpr int COMP_DENSE_MAX = 96;
+  static constexpr int SCHUR_DENSE_MAX = 400;
   static constexpr double REGULARISE = 1e-10;
 
  private:
   using Mat6 = Eigen::Matrix<double, 6, 6>;
   using Vec6 = Eigen::Matrix<double, 6, 1>;
   struct Rows {                    // k constraint rows on bodies a and b (b < 0: on a only)
-    int a, b, k, off, src, kind;   // kind: 0 joint, 1 friction, 2 normal
+    int a, b, k, off, src, kind;   // kind: 0 joint, 1 friction, 2 normal; off: in its system
     Mat6 Ga, Gb, C;                // first k rows (C: k x k compliance)
     Vec6 rhs;
   };
-  std::vector<Rows> rows;
+  struct Component;                // the joint rows of one fiber and their factorisation
+  struct Coupling {                // contact rows r on component K: B = J_K M J_r^T, Y = W_K^-1 B
+    int comp, row;
+    size_t pool;                   // B at pool, Y at pool + n_K k
+  };
+  std::vector<Rows> jrows, crows;
+  std::vector<Component *> comps;
+  std::vector<int> body_comp, comp_parent, crow_normal, crow_friction, active_index;
+  std::vector<std::vector<std::pair<int, bool>>> jbody, cbody;    // rows touching a body (true: Gb)
+  std::vector<std::vector<int>> comp_couplings, crow_couplings;
+  std::vector<Coupling> couplings;
+  std::vector<double> pool;
   std::vector<Eigen::Matrix3d> Mt, Mr;
-  std::vector<std::vector<std::pair<int, bool>>> on_body;    // rows touching a body (false: Ga, true: Gb)
   std::vector<Eigen::Matrix<double, 3, 2>> Tb;
-  std::vector<char> stick, pressed;
+  std::vector<char> stick, pressed, active;
   std::vector<Eigen::Vector3d> slip_force;
   std::vector<double> dfn;
-  Eigen::VectorXd V0, V, Vk, g, gY, rhs, lam, Jv, reg;
-  Eigen::MatrixXd Wd;
-  void multiply_J(const Eigen::VectorXd &v, Eigen::VectorXd &out) const;
-  void add_Jt(const Eigen::VectorXd &l, Eigen::VectorXd &out) const;
+  Eigen::MatrixXd S, SA;
+  Eigen::VectorXd V0, V, Vk, g, gY, bc, lamc, lamA, bA, regA;
+  std::vector<Eigen::VectorXd> zK;
   void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
-  bool factor_solve(int nrow, int nb);
+  void piece(const Rows &R, bool side_b, int s, Eigen::Matrix<double, 6, 6> &GM) const;
+  int find(int c);
+  bool solve_active(int na);
+
+ public:
+  ClusterSolver() = default;
+  ~ClusterSolver();
+  ClusterSolver(const ClusterSolver &) = delete;
+  ClusterSolver &operator=(const ClusterSolver &) = delete;
 };
 
 // one-call form (tests)

@@ -86,6 +86,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
   extvector = 0;
   restart_global = 1;
   local_max[0] = local_max[1] = global_max[0] = global_max[1] = 0.0;
+  times[0] = times[1] = times[2] = t_fix = 0.0;
 
   if (scheme == AB2) {
     restart_peratom = 1;
@@ -142,20 +143,30 @@ void FixFiberInertialess::init()
     }
 
   // static friction: rows of this solve when pair fiber/friction has mu_s > 0
-  // (the pair's init_style, which decides, runs before the fixes' init)
+  // or implicit normal forces (the pair's init_style, which decides, runs
+  // before the fixes' init)
   friction = nullptr;
-  if (auto *pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0)))
+  bool implicit_contacts = false;
+  if (auto *pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0))) {
     friction = pair->friction();
+    implicit_contacts = pair->normal_is_implicit();
+  }
 
-  // default scheme: ab2, but heun when implicit hinges are in the solve
-  // (AB2 does not damp their stiff modes); an explicit ab2 is refused there
-  if (joint && joint->hinges_implicit() && !scheme_given && scheme == AB2) {
+  // default scheme: ab2, but heun when linearly implicit terms (hinges of fix
+  // fiber/joint, contact normal forces) are in the solve: AB2 does not damp
+  // their stiff modes; an explicit ab2 is refused there
+  const bool implicit_terms = (joint && joint->hinges_implicit()) || implicit_contacts;
+  if (implicit_terms && !scheme_given && scheme == AB2) {
     scheme = HEUN;
     history_valid = 0;
     if (comm->me == 0)
-      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme heun, the default with the implicit "
-                          "hinges of fix fiber/joint\n", id);
+      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme heun, the default with {}\n", id,
+                     implicit_contacts ? "pair fiber/friction normal implicit" : "the implicit hinges of fix fiber/joint");
   }
+  if (implicit_contacts && scheme == AB2)
+    error->all(FLERR, "Fix fiber/inertialess scheme ab2 cannot be used with pair fiber/friction normal implicit: "
+                      "AB2 does not damp the stiff implicit contact modes (use scheme heun or euler, or normal "
+                      "explicit with a time step below the contact limit)");
 
   // Fixes run their setup in the order they were defined: a force fix defined
   // after this one adds its setup force only after our setup solve. The first
@@ -229,9 +240,14 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
   const AmbientFlow flow = current_flow();
   // joint and hinge forces of multi-segment fibers (MODEL.md 2.5, 7.2); fibers
   // in friction clusters get theirs from the cluster solve (7.5, 7.9 step 4)
+  const double t0 = MPI_Wtime();
   if (friction) friction->prepare();
+  const double t1 = MPI_Wtime();
   if (joint) joint->constrain(flow, this, shift_history, friction ? &friction->clustered_fibers() : nullptr);
+  const double t2 = MPI_Wtime();
   if (friction) friction->solve(flow, this, joint);
+  times[0] += t2 - t1;
+  times[1] += (t1 - t0) + (MPI_Wtime() - t2);
   double **fc = joint ? joint->fcon : nullptr, **tc = joint ? joint->tcon : nullptr;
   double **cf = friction ? friction->cforce : nullptr;
   double **x = atom->x, **v = atom->v, **f = atom->f;
@@ -296,6 +312,7 @@ void FixFiberInertialess::setup(int /*vflag*/)
   // history stays what the last step of the previous run (or the restart
   // file) left, so "run N; run N" equals "run 2N".
   solve_velocities(false);
+  times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
 }
@@ -312,6 +329,12 @@ void FixFiberInertialess::setup(int /*vflag*/)
 
 void FixFiberInertialess::initial_integrate(int /*vflag*/)
 {
+  const double tstart = MPI_Wtime();
+  struct Clock {    // the fix's time in this call, whichever return it takes
+    double &total;
+    double t0;
+    ~Clock() { total += MPI_Wtime() - t0; }
+  } clock{t_fix, tstart};
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **quat = AtomVecFiberSeg::quat_of(atom);
   const int *mask = atom->mask;
@@ -428,7 +451,22 @@ void FixFiberInertialess::advance_box()
 
 void FixFiberInertialess::final_integrate()
 {
+  const double t0 = MPI_Wtime();
   solve_velocities(true);
+  t_fix += MPI_Wtime() - t0;
+}
+
+/* time of the velocity solves of the run, largest over the ranks */
+
+void FixFiberInertialess::post_run()
+{
+  times[2] = t_fix - times[0] - times[1];
+  double all[3];
+  MPI_Allreduce(times, all, 3, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "fix {} (fiber/inertialess) wall time: {:.4g} s joint chain solves, {:.4g} s friction "
+                        "clusters (gather, solve), {:.4g} s segment velocities and advance (largest over ranks)\n",
+                   id, all[0], all[1], all[2]);
 }
 
 /* ---------------------------------------------------------------------- */

@@ -31,6 +31,7 @@ class FixFiberInertialess : public Fix {
   void initial_integrate(int) override;
   void final_integrate() override;
   void reset_dt() override;
+  void post_run() override;
   double compute_vector(int) override;
 
   void write_restart(FILE *) override;
@@ -50,6 +51,10 @@ class FixFiberInertialess : public Fix {
   FiberNumerics::AmbientFlow current_flow() const;
   double aspect_ratio_of(double radius, double halflen) const;
   bool scheme_is_ab2() const { return scheme == AB2 && scheme_given; }
+  // wall time (this rank) since the last setup: 0 joint chain solves, 1
+  // friction clusters (gather and solve), 2 the rest of this fix (segment
+  // velocities, advance, box)
+  const double *solve_times() const { return times; }
   // one-entry cache: segments of one geometry share their mobility
   const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
 
@@ -70,6 +75,7 @@ class FixFiberInertialess : public Fix {
   int resolve_first;    // a force fix after this one: its setup force came late
 
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
+  double times[3], t_fix;
   bigint max_stamp;
 
   double cache_radius, cache_halflen;

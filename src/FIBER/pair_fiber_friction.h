@@ -34,6 +34,7 @@ class PairFiberFriction : public Pair {
   void *extract(const char *, int &) override;
   // the friction solve, or nullptr when no type pair has mu_s > 0
   class FrictionClusters *friction() const { return friction_clusters; }
+  bool normal_is_implicit() const { return normal_implicit != 0; }
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;

@@ -99,6 +99,29 @@ TEST(Friction, StickHoldsTheContactPoint)
   EXPECT_LT(f2.x(), 0.0);    // it holds rod 2 back against its push
 }
 
+TEST(Friction, ContactStressIncludesFriction)
+{
+  // MODEL.md 5.4 term (c) for one contact of two one-segment fibers:
+  // sigma^c = -1/V sym((x_1 - x_2) F_1), F_1 = normal + friction force on 1
+  Crossed c;
+  c.coeff = "5.0";
+  c.extra = "compute sig all stress/slenderbody";
+  Lammps L;
+  crossed_rods(L, "cstress_f.data", c);
+  auto *atom = L.lmp->atom;
+  int dim;
+  double **fcon = static_cast<double **>(L.lmp->force->pair->extract("fcontact", dim));
+  const int i = L.local(1), j = L.local(2);
+  const Eigen::Vector3d F1 = Eigen::Vector3d(fcon[i][0], fcon[i][1], fcon[i][2]) + friction_on(L, 1);
+  const Eigen::Vector3d r12 = Eigen::Vector3d(atom->x[i]) - Eigen::Vector3d(atom->x[j]);
+  const Eigen::Matrix3d S = -(r12 * F1.transpose() + F1 * r12.transpose()) / (2.0 * 8000.0);
+  auto *sig = L.compute("sig");
+  sig->compute_vector();
+  const double expect[6] = {S(0, 0), S(1, 1), S(2, 2), S(0, 1), S(0, 2), S(1, 2)};
+  ASSERT_GT(std::fabs(S(0, 2)), 1e-7);    // the friction (along x) gives an xz part
+  for (int k = 0; k < 6; k++) EXPECT_NEAR(sig->vector[8 + k], expect[k], 1e-12 * std::fabs(S(2, 2))) << k;
+}
+
 TEST(Friction, SlipAtTheCoulombBound)
 {
   Crossed c;

@@ -63,6 +63,10 @@ CASES += [
     ("mu_k above mu_s", None, PAIR + "pair_coeff * * 1 20 0 0.5\n", "need 0 <= mu_k <= mu_s"),
     ("friction with newton off", None, "newton off on\n" + PAIR + "pair_coeff * * 1 20 5\n" + FIX + "run 0\n",
      "with static friction (mu_s > 0) needs newton_pair on"),
+    ("normal implicit with ab2", None, "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
+     "pair_coeff * * 1 20\nfix move all fiber/inertialess eta0 1 scheme ab2\nrun 0\n",
+     "scheme ab2 cannot be used with pair fiber/friction normal implicit"),
+    ("pair normal", None, "pair_style fiber/friction normal soft\n", "normal soft is unknown; allowed: explicit"),
     ("negative mu_s", None, PAIR + "pair_coeff * * 1 20 -1\n", "mu_s = -1, mu_k = 0 are not allowed"),
     ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",
      "needs special_bonds lj 0.0 1.0 1.0"),

@@ -240,7 +240,7 @@ TEST(Cluster, LongChainTakesTheSparsePathAndMatchesTheChainSolve)
     cj[k].b = k + 1;
     set_hinge(cj[k], links[k].q, links[k + 1].q, rest, 3.0, 2.0, true, 0.01);
   }
-  ASSERT_GT(6 * 39, ClusterSolver::DENSE_MAX);
+  ASSERT_GT(6 * 39, ClusterSolver::COMP_DENSE_MAX);
   ClusterResult r;
   solve_cluster(flow, bodies, cj, {}, r);
   ChainSolver solver;
