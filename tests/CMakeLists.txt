@@ -22,6 +22,10 @@ foreach(t errors mpi)
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 endforeach()
 set_tests_properties(mpi PROPERTIES LABELS mpi)
+# frictional suspensions at reduced strain: stability, paper Figs. 4 and 5 (~10 min)
+add_test(NAME friction_validation COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_friction_validation.py)
+set_tests_properties(friction_validation PROPERTIES TIMEOUT 3600 LABELS validation
+  ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 
 # the Python module (lammps_fiber) under Debian's interpreter
 foreach(t module builders)

@@ -30,16 +30,17 @@ constexpr double MY_PI = 3.14159265358979323846;
 enum { CONSTANT = 0, SCALED = 1 };
 // default gap cutoff: a h_c = 20, force below e^-20 = 2e-9 of F (MODEL.md 2.6)
 constexpr double DEFAULT_AHC = 20.0;
-// normal implicit: contacts whose gap relaxation rate times dt exceeds this
-// get the implicit row; below it the explicit step errs by < (rate dt)^2 / 2
-constexpr double IMPLICIT_RATE_DT = 0.05;
+// normal implicit: by default contacts whose gap relaxation rate times dt
+// exceeds this get the implicit row; below it the explicit step errs by less
+// than (rate dt)^2 / 2 relative per step
+constexpr double DEFAULT_IMPLICIT_RATE_DT = 0.05;
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
-    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
     integrator(nullptr), fcontact(nullptr), nmax_contact(0), friction_clusters(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
@@ -93,7 +94,7 @@ void PairFiberFriction::allocate()
 void PairFiberFriction::settings(int narg, char **arg)
 {
   const std::string usage = "; usage: pair_style fiber/friction [cutoff <h_c>] [exclude none|fiber] "
-                            "[normal explicit|implicit]";
+                            "[normal explicit|implicit] [implicit_rate <rate*dt>]";
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Pair style fiber/friction keyword " + key + " needs a value" + usage);
@@ -108,6 +109,11 @@ void PairFiberFriction::settings(int narg, char **arg)
       else
         error->all(FLERR, fmt::format("Pair style fiber/friction exclude {} is unknown; allowed: none "
                                       "(default: only joined segments are excluded), fiber", arg[iarg + 1]));
+    } else if (key == "implicit_rate") {
+      implicit_rate_dt = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(implicit_rate_dt >= 0.0))
+        error->all(FLERR, fmt::format("Pair style fiber/friction implicit_rate = {} is not allowed; it must be "
+                                      ">= 0 (default 0.05; 0: every contact in the cutoff)", arg[iarg + 1]));
     } else if (key == "normal") {
       if (strcmp(arg[iarg + 1], "explicit") == 0) normal_implicit = 0;
       else if (strcmp(arg[iarg + 1], "implicit") == 0) normal_implicit = 1;
@@ -356,7 +362,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
       }
       // rows of the constraint solve: friction (mu_s > 0), and the linearly
       // implicit normal force of stiff contacts, compliance 1/(a dt F_N)
-      const bool implicit_row = normal_implicit && rate_dt > IMPLICIT_RATE_DT;
+      const bool implicit_row = normal_implicit && rate_dt > implicit_rate_dt;
       if (friction_clusters && (mu_s[itype][jtype] > 0.0 || implicit_row)) {
         // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
         // centres of i and of the image j of the neighbor list
@@ -471,6 +477,7 @@ void PairFiberFriction::write_restart_settings(FILE *fp)
   fwrite(&hcut_global, sizeof(double), 1, fp);
   fwrite(&exclude_fiber, sizeof(int), 1, fp);
   fwrite(&normal_implicit, sizeof(int), 1, fp);
+  fwrite(&implicit_rate_dt, sizeof(double), 1, fp);
 }
 
 void PairFiberFriction::read_restart_settings(FILE *fp)
@@ -479,8 +486,10 @@ void PairFiberFriction::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &hcut_global, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &exclude_fiber, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &normal_implicit, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &implicit_rate_dt, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(&hcut_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&exclude_fiber, 1, MPI_INT, 0, world);
   MPI_Bcast(&normal_implicit, 1, MPI_INT, 0, world);
+  MPI_Bcast(&implicit_rate_dt, 1, MPI_DOUBLE, 0, world);
 }

@@ -48,6 +48,7 @@ class PairFiberFriction : public Pair {
   double hcut_global;    // < 0: default 20/a (force below 2e-9 F)
   int exclude_fiber;     // 1: no contacts between segments of one fiber
   int normal_implicit;   // 1: linearly implicit normal force of stiff contacts (MODEL.md 7.2)
+  double implicit_rate_dt;    // ...of the contacts with gap relaxation rate * dt above this
   bool scaled;           // some type pair uses the scaled law
   double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff

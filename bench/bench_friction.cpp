@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// Cost and accuracy of static friction: the paper's base scene (N_seg 5,
+// r_p 75, nL^3 20, zeta 2, theta_eq 0.1, S_eff 0.05, mu_s 20, 160 fibers = 800
+// segments, pair fiber/friction scaled 900 20 20 normal implicit, heun).
+//   1. cost per segment-step, broken down (pair, joint chains, friction
+//      clusters, the rest of the integrator, neighbor lists, communication),
+//      wall time per strain unit, against the same scene without friction and
+//      stock pair gran/hooke/history + fix nve/sphere on 800 spheres, all in
+//      the same run;
+//   2. eta_sp averaged over a strain window from one start, against the time
+//      step and the implicit-normal threshold (implicit_rate), relative to a
+//      converged reference (the smallest step), with the wall time of each.
+// Needs the Python builder (python3 -m lammps_fiber.build).
+// Usage: bench_friction [quick]
+#include "bench_common.h"
+#include "fix_fiber_inertialess.h"
+#include "force.h"
+#include "pair.h"
+#include "modify.h"
+#include "timer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using FiberBench::Instance;
+using FiberBench::now;
+
+namespace {
+const std::string DATA = "/tmp/bench_friction.data";
+
+std::string scene(double dt, const std::string &pair, const std::string &coeff)
+{
+  return "units lj\natom_style fiberseg\nbond_style zero\nread_data " + DATA +
+      "\nbond_coeff *\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\n" + pair + "\n" + coeff +
+      "\nneighbor 0.3 bin\nneigh_modify every 1 delay 0 check yes\ntimestep " + std::to_string(dt) +
+      "\nfix flow all deform 1 xz erate 1.0 remap v flip yes\n"
+      "fix move all fiber/inertialess eta0 1.0\nfix joint all fiber/joint seff 0.05\n"
+      "compute sig all stress/slenderbody\ncompute P all pair fiber/friction\n"
+      "thermo_style custom step c_sig[7] c_P[1] f_move[5]\nthermo_modify norm no\n";
+}
+
+struct Cost {
+  double total, pair, joints, friction, rest, neigh, comm;
+  double stick, contacts;
+};
+
+Cost cost_of(const std::string &setup, int steps)
+{
+  Instance F;
+  F.cmds(setup + "run 10\n");
+  const double t0 = now();
+  F.cmds("run " + std::to_string(steps) + "\n");
+  Cost c;
+  c.total = now() - t0;
+  c.pair = F.lmp->timer->get_wall(Timer::PAIR);
+  c.neigh = F.lmp->timer->get_wall(Timer::NEIGH);
+  c.comm = F.lmp->timer->get_wall(Timer::COMM);
+  auto *move = static_cast<FixFiberInertialess *>(F.lmp->modify->fix[F.lmp->modify->find_fix("move")]);
+  const double *t = move->solve_times();
+  c.joints = t[0];
+  c.friction = t[1];
+  c.rest = F.lmp->timer->get_wall(Timer::MODIFY) - t[0] - t[1];
+  c.stick = move->compute_vector(4);
+  c.contacts = F.lmp->force->pair->pvector[0];
+  return c;
+}
+
+// eta_sp averaged over 'strain' strain units from the start, and the wall time
+double eta_window(double dt, const std::string &pair, double strain, double &wall)
+{
+  Instance F;
+  // samples every 0.02 strain units (a multiple of every dt below): all runs
+  // average eta_sp at the same instants
+  const int steps = static_cast<int>(std::lround(strain / dt));
+  const int every = static_cast<int>(std::lround(0.02 / dt));
+  F.cmds(scene(dt, pair, "pair_coeff * * scaled 900 20 20") + "fix av all ave/time " + std::to_string(every) +
+         " " + std::to_string(steps / every) + " " + std::to_string(steps) + " c_sig[7]\n");
+  const double t0 = now();
+  F.cmds("run " + std::to_string(steps) + "\n");
+  wall = now() - t0;
+  return F.lmp->modify->fix[F.lmp->modify->find_fix("av")]->compute_scalar();
+}
+}    // namespace
+
+int main(int argc, char **argv)
+{
+  MPI_Init(&argc, &argv);
+  const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
+  const std::string build = std::string("PYTHONPATH=") + FIBER_PYTHON_DIR +
+      " /usr/bin/python3 -m lammps_fiber.build fibers --nseg 5 --rp 75 --nl3 20 --zeta 2 --theta 0.1 "
+      "--phi 0 --seed 1 -o " + DATA + " > /dev/null";
+  if (std::system(build.c_str()) != 0) {
+    std::fprintf(stderr, "bench_friction: the Python builder failed\n");
+    return 1;
+  }
+  const int steps = quick ? 200 : 1000;
+  const double dt = 1e-3;
+  const std::string implicit = "pair_style fiber/friction normal implicit";
+  const Cost fr = cost_of(scene(dt, implicit, "pair_coeff * * scaled 900 20 20"), steps);
+  const Cost nf = cost_of(scene(dt, "pair_style fiber/friction", "pair_coeff * * scaled 900 20"), steps);
+  // 800 spheres, diameter 0.2, the same box, Hookean granular contacts with history
+  {
+    std::ofstream out("/tmp/bench_friction_gran.data");
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(-10, 10);
+    out << "gran\n\n800 atoms\n1 atom types\n\n-10 10 xlo xhi\n-10 10 ylo yhi\n-10 10 zlo zhi\n0 0 0 xy xz yz\n\n"
+           "Atoms # sphere\n\n";
+    for (int k = 1; k <= 800; k++) out << k << " 1 0.2 1.0 " << u(rng) << ' ' << u(rng) << ' ' << u(rng) << '\n';
+  }
+  Instance G;
+  G.cmds("units lj\natom_style sphere\nread_data /tmp/bench_friction_gran.data\ncomm_modify vel yes\n"
+         "pair_style gran/hooke/history 2000.0 NULL 50.0 NULL 0.5 1\npair_coeff * *\nneighbor 0.3 bin\n"
+         "neigh_modify every 1 delay 0 check yes\ntimestep 0.001\nfix flow all deform 1 xz erate 1.0 remap v\n"
+         "fix move all nve/sphere\nrun 10\n");
+  const double g0 = now();
+  G.cmds("run " + std::to_string(steps) + "\n");
+  const double tg = now() - g0;
+
+  const double per = 1e9 / (800.0 * steps);
+  std::printf("# 1. base scene, 160 fibers x 5 segments, %d steps at dt gdot = %g (heun, two solves per step)\n",
+              steps, dt);
+  std::printf("| part | friction, normal implicit (ns/segment-step) | no friction (ns/segment-step) |\n|---|---|---|\n");
+  auto row = [&](const char *name, double a, double b) { std::printf("| %s | %.0f | %.0f |\n", name, a * per, b * per); };
+  row("total", fr.total, nf.total);
+  row("pair fiber/friction", fr.pair, nf.pair);
+  row("joint chains (fix fiber/joint)", fr.joints, nf.joints);
+  row("friction clusters (gather, solve)", fr.friction, nf.friction);
+  row("rest of fix fiber/inertialess", fr.rest, nf.rest);
+  row("neighbor lists", fr.neigh, nf.neigh);
+  row("communication", fr.comm, nf.comm);
+  std::printf("gran/hooke/history + nve/sphere, 800 spheres: %.0f ns/atom-step\n", tg * per);
+  std::printf("ratios in this run: friction / no friction %.2f, friction / gran %.1f, no friction / gran %.1f\n",
+              fr.total / nf.total, fr.total / tg, nf.total / tg);
+  std::printf("wall time per strain unit: %.1f s with friction, %.1f s without (dt gdot = %g)\n",
+              fr.total / (steps * dt), nf.total / (steps * dt), dt);
+  std::printf("at the end: %g contacts in the cutoff, %g sticking\n\n", fr.contacts, fr.stick);
+
+  // 2. accuracy against cost
+  const double strain = quick ? 0.1 : 1.0;
+  double wref;
+  const double ref = eta_window(quick ? 5e-4 : 2.5e-4, implicit, strain, wref);
+  // the reference against half its step (is it converged?)
+  double whalf;
+  const double half = quick ? ref : eta_window(1.25e-4, implicit, strain, whalf);
+  std::printf("# 2. eta_sp averaged over strain 0..%g from one start; reference dt gdot = %g: eta_sp = %.6g "
+              "(%.1f s); at half that step the average differs by %.2e relative\n", strain, quick ? 5e-4 : 2.5e-4,
+              ref, wref, std::fabs(half - ref) / std::fabs(ref));
+  std::printf("| normal | implicit_rate | dt gdot | eta_sp | rel. error | wall s |\n|---|---|---|---|---|---|\n");
+  struct Case {
+    const char *normal;
+    double rate, dt;
+  };
+  std::vector<Case> cases = {{"implicit", 0.05, 2e-2}, {"implicit", 0.05, 1e-2}, {"implicit", 0.05, 4e-3},
+                             {"implicit", 0.05, 2e-3}, {"implicit", 0.05, 1e-3}, {"implicit", 0.05, 5e-4},
+                             {"implicit", 0.5, 4e-3},  {"implicit", 0.0, 4e-3},  {"explicit", 0.0, 2e-3},
+                             {"explicit", 0.0, 1e-3},  {"explicit", 0.0, 5e-4}};
+  if (quick) cases = {{"implicit", 0.05, 2e-3}, {"implicit", 0.05, 1e-3}, {"explicit", 0.0, 1e-3}};
+  for (const Case &c : cases) {
+    const std::string pair = std::string("pair_style fiber/friction normal ") + c.normal +
+        (std::strcmp(c.normal, "implicit") == 0 ? " implicit_rate " + std::to_string(c.rate) : "");
+    double w;
+    const double e = eta_window(c.dt, pair, strain, w);
+    std::printf("| %s | %s | %g | %.6g | %.2e | %.1f |\n", c.normal,
+                std::strcmp(c.normal, "implicit") == 0 ? std::to_string(c.rate).substr(0, 4).c_str() : "-", c.dt, e,
+                std::fabs(e - ref) / std::fabs(ref), w);
+  }
+  MPI_Finalize();
+  return 0;
+}
