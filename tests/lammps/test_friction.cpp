@@ -334,3 +334,26 @@ TEST(Friction, JointedFibersInAClusterSlideAsTheChainSolveAndStick)
   EXPECT_LT((u - c.n.dot(u) * c.n).norm(), 1e-12 * scale);
   EXPECT_GT(Eigen::Vector3d(atom->v[Lk.local(1)]).norm(), 1e-3 * scale);    // fiber 1 is dragged along
 }
+
+TEST(Friction, RestartContinuesTheFrictionalRun)
+{
+  // the friction solve keeps no state between steps; the pair settings and
+  // coefficients (mu_s, mu_k) come back from the restart file
+  const std::string coeff = "pair_coeff * * scaled 900 20 20";
+  Lammps A, B;
+  rod_suspension(A, "rsf_a.data", coeff, 2000);
+  rod_suspension(B, "rsf_b.data", coeff, 1000);
+  B.cmd("write_restart " + tmp("rsf.restart"));
+  B.cmd("clear");
+  B.cmd("read_restart " + tmp("rsf.restart"));
+  B.cmds("comm_modify cutoff 2.5\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v flip yes\n"
+         "fix move all fiber/inertialess eta0 1.0 scheme ab2\nrun 1000");
+  EXPECT_GT(A.fix("move")->compute_vector(4), 0.0);    // sticking contacts at the end
+  EXPECT_EQ(A.fix("move")->compute_vector(4), B.fix("move")->compute_vector(4));
+  double worst = 0.0;
+  for (int tag = 1; tag <= 40; tag++)
+    for (int k = 0; k < 3; k++)
+      worst = std::max(worst, std::fabs(A.lmp->atom->x[A.local(tag)][k] - B.lmp->atom->x[B.local(tag)][k]));
+  std::printf("[ restart ] largest position difference %.3e\n", worst);
+  EXPECT_LT(worst, 1e-10);
+}
