@@ -23,8 +23,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -105,23 +103,7 @@ int main(int argc, char **argv)
   const std::string implicit = "pair_style fiber/friction normal implicit";
   const Cost fr = cost_of(scene(dt, implicit, "pair_coeff * * scaled 900 20 20"), steps);
   const Cost nf = cost_of(scene(dt, "pair_style fiber/friction", "pair_coeff * * scaled 900 20"), steps);
-  // 800 spheres, diameter 0.2, the same box, Hookean granular contacts with history
-  {
-    std::ofstream out("/tmp/bench_friction_gran.data");
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> u(-10, 10);
-    out << "gran\n\n800 atoms\n1 atom types\n\n-10 10 xlo xhi\n-10 10 ylo yhi\n-10 10 zlo zhi\n0 0 0 xy xz yz\n\n"
-           "Atoms # sphere\n\n";
-    for (int k = 1; k <= 800; k++) out << k << " 1 0.2 1.0 " << u(rng) << ' ' << u(rng) << ' ' << u(rng) << '\n';
-  }
-  Instance G;
-  G.cmds("units lj\natom_style sphere\nread_data /tmp/bench_friction_gran.data\ncomm_modify vel yes\n"
-         "pair_style gran/hooke/history 2000.0 NULL 50.0 NULL 0.5 1\npair_coeff * *\nneighbor 0.3 bin\n"
-         "neigh_modify every 1 delay 0 check yes\ntimestep 0.001\nfix flow all deform 1 xz erate 1.0 remap v\n"
-         "fix move all nve/sphere\nrun 10\n");
-  const double g0 = now();
-  G.cmds("run " + std::to_string(steps) + "\n");
-  const double tg = now() - g0;
+  const double tg = FiberBench::time_granular_spheres(steps);
 
   const double per = 1e9 / (800.0 * steps);
   std::printf("# 1. base scene, 160 fibers x 5 segments, %d steps at dt gdot = %g (heun, two solves per step)\n",
