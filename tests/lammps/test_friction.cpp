@@ -357,3 +357,57 @@ TEST(Friction, RestartContinuesTheFrictionalRun)
   std::printf("[ restart ] largest position difference %.3e\n", worst);
   EXPECT_LT(worst, 1e-10);
 }
+
+TEST(Friction, TwoFibersShearedIntoContact)
+{
+  // two straight 5-segment fibers along the vorticity axis y (which they keep
+  // in shear), the upper one behind: the flow carries it onto the lower one.
+  // The paper's law F = 900 pi eta0 l b gdot is far above the drag that
+  // presses them (about 6 pi eta0 L gdot dz), so the gap stays positive at
+  // its smallest, h_min = ln(F / f)/a > 0: no interpenetration. The contact
+  // forces (normal and friction) balance pairwise at every step.
+  for (const char *mu : {"0", "20"}) {
+    const double b = 0.1, dz = 1.5 * b;
+    const Eigen::Quaterniond qy = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+    Lammps L;
+    const std::string name = std::string("sheared_") + mu + ".data";
+    write_fibers(tmp(name), 30.0, {{5, 1.0, b, 0.0, 0.0, qy, {15.6, 15, 15 - 0.5 * dz}},
+                                   {5, 1.0, b, 0.0, 0.0, qy, {15.0, 15, 15 + 0.5 * dz}}});
+    L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp(name) +
+           "\nbond_coeff *\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\n"
+           "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 20 " + mu +
+           "\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0\n"
+           "fix joint all fiber/joint kappa 250\nrun 1");    // kappa_b = 8 N^4 S_eff at S_eff 0.05
+    auto *atom = L.lmp->atom;
+    double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
+    int dim;
+    double hmin = 1e9, worst_balance = 0.0, fmax = 0.0;
+    for (int chunk = 0; chunk < 400; chunk++) {
+      L.cmd("run 5 pre no post no");
+      for (int i = 1; i <= 5; i++)
+        for (int j = 6; j <= 10; j++) {
+          const int a = L.local(i), c = L.local(j);
+          const auto sc = FiberNumerics::segment_contact(Eigen::Vector3d(atom->x[a]), FiberNumerics::quat_axis(q[a]), 1.0,
+                                                         Eigen::Vector3d(atom->x[c]), FiberNumerics::quat_axis(q[c]), 1.0);
+          hmin = std::min(hmin, sc.d - 2 * b);
+        }
+      double **fc = static_cast<double **>(L.lmp->force->pair->extract("fcontact", dim));
+      double **ff = static_cast<double **>(L.lmp->force->pair->extract("ffriction", dim));
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int i = 0; i < atom->nlocal; i++) {
+        Eigen::Vector3d f(fc[i][0], fc[i][1], fc[i][2]);
+        if (ff) f += Eigen::Vector3d(ff[i][0], ff[i][1], ff[i][2]);
+        sum += f;
+        fmax = std::max(fmax, f.norm());
+      }
+      worst_balance = std::max(worst_balance, sum.norm());
+    }
+    const double F = 900 * PI * 1.0 * b * 1.0, a = 20 / b;
+    std::printf("[ sheared mu_s %s ] smallest gap %.4f b (ln(F/f_max)/a = %.4f b), largest contact force %.3g\n", mu,
+                hmin / b, std::log(F / fmax) / a / b, fmax);
+    EXPECT_GT(fmax, 1e-2) << mu;                       // they did collide
+    EXPECT_GT(hmin, 0.0) << mu;                        // no interpenetration
+    EXPECT_LT(worst_balance, 1e-12 * fmax) << mu;      // pairwise balance
+    EXPECT_GT(atom->x[L.local(8)][2] - atom->x[L.local(3)][2], dz) << mu;    // the upper fiber passed over
+  }
+}
