@@ -43,5 +43,6 @@ add_test(NAME example_orbit_nseg COMMAND ${FIBER_PYTHON} run.py --rp 75 150 --ns
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/orbit_nseg)
 add_test(NAME example_shapes COMMAND ${FIBER_PYTHON} run.py --strain 20 --no-plot
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/shapes)
-set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes PROPERTIES
+add_test(NAME example_friction COMMAND ${FIBER_PYTHON} run.py --no-plot WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/friction)
+set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes example_friction PROPERTIES
   TIMEOUT 600 LABELS examples ENVIRONMENT "${FIBER_EXAMPLE_ENV}")
