@@ -34,6 +34,15 @@ using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 using Sparse = Eigen::SparseMatrix<double>;
 }    // namespace
 
+// the Schur complement of a large cluster: triplets of S (lower), its
+// diagonal, and the sparse factorisation of its active rows
+struct ClusterSolver::SchurWork {
+  std::vector<Eigen::Triplet<double>> t, ta;
+  Eigen::VectorXd diag;
+  Sparse SA;
+  Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
+};
+
 // the joint rows of one fiber: W_K = J_K M J_K^T + C_K and its factorisation
 struct ClusterSolver::Component {
   std::vector<int> rows;    // indices into jrows
@@ -47,9 +56,12 @@ struct ClusterSolver::Component {
   Eigen::MatrixXd solve(const Eigen::MatrixXd &b) const { return dense ? Eigen::MatrixXd(llt.solve(b)) : Eigen::MatrixXd(ldlt.solve(b)); }
 };
 
+ClusterSolver::ClusterSolver() : schur(new SchurWork), schur_work(*schur) {}
+
 ClusterSolver::~ClusterSolver()
 {
   for (Component *c : comps) delete c;
+  delete schur;
 }
 
 int ClusterSolver::find(int c)
@@ -81,6 +93,7 @@ void ClusterSolver::piece(const Rows &R, bool side_b, int s, Eigen::Matrix<doubl
 
 bool ClusterSolver::solve_active(int na)
 {
+  (void) na;
   Eigen::LLT<Eigen::MatrixXd> llt(SA);
   if (llt.info() != Eigen::Success) return false;
   lamA = llt.solve(bA);
@@ -88,7 +101,6 @@ bool ClusterSolver::solve_active(int na)
     const Eigen::VectorXd r = bA - SA.selfadjointView<Eigen::Lower>() * lamA + regA.cwiseProduct(lamA);
     lamA += llt.solve(r);
   }
-  (void) na;
   return true;
 }
 
@@ -347,8 +359,22 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     Eigen::Map<Eigen::MatrixXd>(pool.data() + cp.pool + static_cast<size_t>(n) * k, n, k) = comps[cp.comp]->solve(B);
   }
   // Schur complement over all candidate contact rows (lower triangle):
-  // S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K
-  S.setZero(ncr, ncr);
+  // S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K; dense for moderate
+  // clusters, triplets (and a sparse factorisation per pass) for flocs
+  const bool sparse_S = ncr > schur_dense_max;
+  auto &SW = schur_work;
+  SW.t.clear();
+  SW.diag.setZero(ncr);
+  if (!sparse_S) S.setZero(ncr, ncr);
+  auto add_S = [&](int r0, int c0, const Eigen::Ref<const Eigen::MatrixXd> &Bk) {
+    for (int i = 0; i < Bk.rows(); i++)
+      for (int j = 0; j < Bk.cols(); j++) {
+        if (r0 + i < c0 + j) continue;    // lower triangle
+        if (r0 + i == c0 + j) SW.diag(r0 + i) += Bk(i, j);
+        if (sparse_S) SW.t.emplace_back(r0 + i, c0 + j, Bk(i, j));
+        else S(r0 + i, c0 + j) += Bk(i, j);
+      }
+  };
   for (int s = 0; s < nb; s++)
     for (const auto &e1 : cbody[s]) {
       const Rows &R1 = crows[e1.first];
@@ -356,10 +382,10 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       for (const auto &e2 : cbody[s]) {
         const Rows &R2 = crows[e2.first];
         if (R1.off < R2.off) continue;
-        S.block(R1.off, R2.off, R1.k, R2.k) += GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose();
+        add_S(R1.off, R2.off, GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose());
       }
     }
-  for (const Rows &R : crows) S.block(R.off, R.off, R.k, R.k) += R.C.topLeftCorner(R.k, R.k);
+  for (const Rows &R : crows) add_S(R.off, R.off, R.C.topLeftCorner(R.k, R.k));
   for (int K = 0; K < ncomp; K++) {
     const int n = comps[K]->n;
     for (const int q1 : comp_couplings[K])
@@ -368,7 +394,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
         if (R1.off < R2.off) continue;
         const Eigen::Map<const Eigen::MatrixXd> B1(pool.data() + couplings[q1].pool, n, R1.k);
         const Eigen::Map<const Eigen::MatrixXd> Y2(pool.data() + couplings[q2].pool + static_cast<size_t>(n) * R2.k, n, R2.k);
-        S.block(R1.off, R2.off, R1.k, R2.k) -= B1.transpose() * Y2;
+        add_S(R1.off, R2.off, -(B1.transpose() * Y2));
       }
   }
 
@@ -420,7 +446,6 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     }
     lamc.setZero();
     if (na > 0) {
-      SA.resize(na, na);
       bA.resize(na);
       regA.setZero(na);
       active_index.assign(ncr, -1);
@@ -428,20 +453,41 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       for (int r = 0; r < nrc; r++)
         if (active[r])
           for (int i = 0; i < crows[r].k; i++) active_index[crows[r].off + i] = o++;
-      for (int i = 0; i < ncr; i++) {
-        if (active_index[i] < 0) continue;
-        bA(active_index[i]) = bc(i);
-        for (int j = 0; j <= i; j++)
-          if (active_index[j] >= 0) SA(active_index[i], active_index[j]) = S(i, j);
-      }
+      for (int i = 0; i < ncr; i++)
+        if (active_index[i] >= 0) bA(active_index[i]) = bc(i);
       for (int r = 0; r < nrc; r++)
         if (active[r] && crows[r].kind == 1)
-          for (int i = 0; i < 2; i++) {
-            const int a = active_index[crows[r].off + i];
-            regA(a) = REGULARISE * SA(a, a);
-            SA(a, a) += regA(a);
+          for (int i = 0; i < 2; i++) regA(active_index[crows[r].off + i]) = REGULARISE * SW.diag(crows[r].off + i);
+      bool ok;
+      if (!sparse_S) {
+        SA.resize(na, na);
+        for (int i = 0; i < ncr; i++) {
+          if (active_index[i] < 0) continue;
+          for (int j = 0; j <= i; j++)
+            if (active_index[j] >= 0) SA(active_index[i], active_index[j]) = S(i, j);
+        }
+        SA.diagonal() += regA;
+        ok = solve_active(na);
+      } else {
+        SW.ta.clear();
+        for (const auto &t : SW.t)
+          if (active_index[t.row()] >= 0 && active_index[t.col()] >= 0)
+            SW.ta.emplace_back(active_index[t.row()], active_index[t.col()], t.value());
+        for (int a = 0; a < na; a++)
+          if (regA(a) != 0.0) SW.ta.emplace_back(a, a, regA(a));
+        SW.SA.resize(na, na);
+        SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
+        SW.ldlt.compute(SW.SA);
+        ok = SW.ldlt.info() == Eigen::Success;
+        if (ok) {
+          lamA = SW.ldlt.solve(bA);
+          for (int it = 0; it < 2; it++) {
+            const Eigen::VectorXd r = bA - SW.SA.selfadjointView<Eigen::Lower>() * lamA + regA.cwiseProduct(lamA);
+            lamA += SW.ldlt.solve(r);
           }
-      if (!solve_active(na)) {
+        }
+      }
+      if (!ok) {
         out.ok = false;
         V = Vk;
         break;

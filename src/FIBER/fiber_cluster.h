@@ -94,7 +94,8 @@ class ClusterSolver {
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out);
   static constexpr int COMP_DENSE_MAX = 96;
-  static constexpr int SCHUR_DENSE_MAX = 400;
+  static constexpr int SCHUR_DENSE_MAX = 400;    // default of schur_dense_max
+  int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
 
  private:
@@ -106,6 +107,9 @@ class ClusterSolver {
     Vec6 rhs;
   };
   struct Component;                // the joint rows of one fiber and their factorisation
+  struct SchurWork;                // sparse Schur complement of large clusters
+  SchurWork *schur;
+  SchurWork &schur_work;
   struct Coupling {                // contact rows r on component K: B = J_K M J_r^T, Y = W_K^-1 B
     int comp, row;
     size_t pool;                   // B at pool, Y at pool + n_K k
@@ -131,7 +135,7 @@ class ClusterSolver {
   bool solve_active(int na);
 
  public:
-  ClusterSolver() = default;
+  ClusterSolver();
   ~ClusterSolver();
   ClusterSolver(const ClusterSolver &) = delete;
   ClusterSolver &operator=(const ClusterSolver &) = delete;

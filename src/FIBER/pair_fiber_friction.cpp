@@ -40,7 +40,7 @@ constexpr double DEFAULT_IMPLICIT_RATE_DT = 0.05;
 
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
-    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), friction_gap(-1.0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
     integrator(nullptr), fcontact(nullptr), nmax_contact(0), friction_clusters(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
@@ -94,7 +94,7 @@ void PairFiberFriction::allocate()
 void PairFiberFriction::settings(int narg, char **arg)
 {
   const std::string usage = "; usage: pair_style fiber/friction [cutoff <h_c>] [exclude none|fiber] "
-                            "[normal explicit|implicit] [implicit_rate <rate*dt>]";
+                            "[normal explicit|implicit] [implicit_rate <rate*dt>] [friction_cutoff <h_f>]";
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (iarg + 1 >= narg) error->all(FLERR, "Pair style fiber/friction keyword " + key + " needs a value" + usage);
@@ -109,6 +109,12 @@ void PairFiberFriction::settings(int narg, char **arg)
       else
         error->all(FLERR, fmt::format("Pair style fiber/friction exclude {} is unknown; allowed: none "
                                       "(default: only joined segments are excluded), fiber", arg[iarg + 1]));
+    } else if (key == "friction_cutoff") {
+      friction_gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(friction_gap > 0.0))
+        error->all(FLERR, fmt::format("Pair style fiber/friction friction_cutoff = {} is not allowed; the gap "
+                                      "below which contacts have friction must be > 0 (default: the gap cutoff)",
+                                      arg[iarg + 1]));
     } else if (key == "implicit_rate") {
       implicit_rate_dt = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(implicit_rate_dt >= 0.0))
@@ -363,12 +369,14 @@ void PairFiberFriction::compute(int eflag, int vflag)
       // rows of the constraint solve: friction (mu_s > 0), and the linearly
       // implicit normal force of stiff contacts, compliance 1/(a dt F_N)
       const bool implicit_row = normal_implicit && rate_dt > implicit_rate_dt;
-      if (friction_clusters && (mu_s[itype][jtype] > 0.0 || implicit_row)) {
+      const bool friction_row = mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 || h < friction_gap);
+      if (friction_clusters && (friction_row || implicit_row)) {
         // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
         // centres of i and of the image j of the neighbor list
         const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
         friction_clusters->add_record(atom->tag[i], atom->tag[j], mol[i], mol[j], ra.data(), rb.data(),
-                                      c.n.data(), fn, mu_s[itype][jtype], mu_k[itype][jtype], dx.data(),
+                                      c.n.data(), fn, friction_row ? mu_s[itype][jtype] : 0.0,
+                                      friction_row ? mu_k[itype][jtype] : 0.0, dx.data(),
                                       implicit_row ? 1.0 / (a * update->dt * fn) : 0.0);
       }
       fcontact[i][3] += 1.0;
@@ -478,6 +486,7 @@ void PairFiberFriction::write_restart_settings(FILE *fp)
   fwrite(&exclude_fiber, sizeof(int), 1, fp);
   fwrite(&normal_implicit, sizeof(int), 1, fp);
   fwrite(&implicit_rate_dt, sizeof(double), 1, fp);
+  fwrite(&friction_gap, sizeof(double), 1, fp);
 }
 
 void PairFiberFriction::read_restart_settings(FILE *fp)
@@ -487,9 +496,11 @@ void PairFiberFriction::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &exclude_fiber, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &normal_implicit, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &implicit_rate_dt, sizeof(double), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &friction_gap, sizeof(double), 1, fp, nullptr, error);
   }
   MPI_Bcast(&hcut_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&exclude_fiber, 1, MPI_INT, 0, world);
   MPI_Bcast(&normal_implicit, 1, MPI_INT, 0, world);
   MPI_Bcast(&implicit_rate_dt, 1, MPI_DOUBLE, 0, world);
+  MPI_Bcast(&friction_gap, 1, MPI_DOUBLE, 0, world);
 }

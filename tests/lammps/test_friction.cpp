@@ -20,8 +20,9 @@
 using namespace FiberTest;
 
 namespace {
-// pressing force, and its contact law F e^(-a h): equilibrium gap ln(F/push)/a
-const double PUSH = 0.5, FN = 50.0, AN = 200.0;
+// pressing force, and its contact law F e^(-a h): equilibrium gap ln(F/push)/a,
+// a h = ln 4 < 2: within the default friction range
+const double PUSH = 0.5, FN = 2.0, AN = 200.0;
 const double GAP = 0.2 + std::log(FN / PUSH) / AN;
 
 struct Crossed {
@@ -37,7 +38,7 @@ void crossed_rods(Lammps &L, const std::string &name, const Crossed &c)
   write_data(tmp(name), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, c.z1},
                                {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], c.x2, 10.3, c.z2}}, 1, c.xz);
   L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
-         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 50.0 200.0 " + c.coeff +
+         "\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\npair_coeff * * 2.0 200.0 " + c.coeff +
          "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 " + std::to_string(PUSH) +
          "\nfix p2 two addforce " + std::to_string(c.tangential) + " 0 " + std::to_string(-PUSH) + "\n" + c.extra +
          "\nfix move all fiber/inertialess eta0 1.0 scheme euler\n" + c.run);
@@ -97,6 +98,32 @@ TEST(Friction, StickHoldsTheContactPoint)
   EXPECT_LT(std::fabs(f2.z()), 1e-14);
   EXPECT_LE(f2.norm(), 5.0 * PUSH * (1 + 1e-6));
   EXPECT_LT(f2.x(), 0.0);    // it holds rod 2 back against its push
+}
+
+TEST(Friction, FrictionCutoffLimitsTheFrictionRange)
+{
+  // F = 50: the pressed pair settles at the gap ln(100)/a = 0.023. By default
+  // every contact within the gap cutoff has friction rows: it sticks; with
+  // friction_cutoff 0.02 (below that gap) it has none and moves exactly as
+  // without friction
+  auto pressed = [](Lammps &L, const std::string &name, const std::string &pair, const std::string &mu) {
+    const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
+    const double gap = 0.2 + std::log(50.0 / PUSH) / AN;
+    write_data(tmp(name), 20.0, {{1, 1, 0.1, 1.0, qi[0], qi[1], qi[2], qi[3], 10, 10, 10},
+                                 {2, 1, 0.1, 1.0, qj[0], qj[1], qj[2], qj[3], 10, 10.3, 10 + gap}});
+    L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) + "\nspecial_bonds lj 0.0 1.0 1.0\n" + pair +
+           "\npair_coeff * * 50.0 200.0 " + mu + "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\n"
+           "fix p2 two addforce 0.1 0 -0.5\nfix move all fiber/inertialess eta0 1.0 scheme euler\nrun 0");
+  };
+  Lammps L0, Ld, Ln;
+  pressed(L0, "range0.data", "pair_style fiber/friction", "");
+  pressed(Ld, "ranged.data", "pair_style fiber/friction", "5.0");
+  pressed(Ln, "rangen.data", "pair_style fiber/friction friction_cutoff 0.02", "5.0");
+  EXPECT_EQ(Ld.fix("move")->compute_vector(4), 1.0);
+  EXPECT_LT(slip(Ld).norm(), 1e-13 * slip(L0).norm());
+  EXPECT_EQ(Ln.fix("move")->compute_vector(4) + Ln.fix("move")->compute_vector(5), 0.0);
+  for (int tag : {1, 2})
+    for (int k = 0; k < 3; k++) EXPECT_EQ(Ln.lmp->atom->v[Ln.local(tag)][k], L0.lmp->atom->v[L0.local(tag)][k]);
 }
 
 TEST(Friction, ContactStressIncludesFriction)
@@ -204,7 +231,7 @@ TEST(Friction, ContactThroughAShearedBoundary)
 namespace {
 // rods in a small sheared box, dense enough for contacts; 'perm' renumbers them
 void rod_suspension(Lammps &L, const std::string &name, const std::string &coeff, int steps, bool reverse = false,
-                    int ntypes = 1)
+                    int ntypes = 1, const std::string &pair = "pair_style fiber/friction")
 {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -237,7 +264,7 @@ void rod_suspension(Lammps &L, const std::string &name, const std::string &coeff
   }
   write_data(tmp(name), box, atoms, ntypes);
   L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
-         "\ncomm_modify cutoff 2.5\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n" + coeff +
+         "\ncomm_modify cutoff 2.5\nspecial_bonds lj 0.0 1.0 1.0\n" + pair + "\n" + coeff +
          "\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v flip yes"
          "\nfix move all fiber/inertialess eta0 1.0 scheme ab2\ncompute P all pair fiber/friction"
          "\nthermo_style custom step c_P[1] f_move[5] f_move[6]\nthermo 50\nrun " + std::to_string(steps));
@@ -293,7 +320,7 @@ void crossed_fibers(Lammps &L, const std::string &name, const std::string &coeff
   write_fibers(tmp(name), 30.0, {{5, 1.0, 0.1, 0.0, 0.0, qx, {15, 15, 15}}, {5, 1.0, 0.1, 0.0, 0.0, qy, {15, 15, 15 + GAP}}});
   L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp(name) +
          "\nbond_coeff *\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
-         "pair_coeff * * 50.0 200.0 " + coeff + "\ngroup a id 3\ngroup b id 8\nfix p1 a addforce 0 0 0.5\n"
+         "pair_coeff * * 2.0 200.0 " + coeff + "\ngroup a id 3\ngroup b id 8\nfix p1 a addforce 0 0 0.5\n"
          "fix p2 b addforce 0.1 0.05 -0.5\nfix move all fiber/inertialess eta0 1.0 scheme euler\n"
          "fix joint all fiber/joint kappa 20\nrun 0");
 }

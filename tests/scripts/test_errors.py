@@ -67,6 +67,7 @@ CASES += [
      "pair_coeff * * 1 20\nfix move all fiber/inertialess eta0 1 scheme ab2\nrun 0\n",
      "scheme ab2 cannot be used with pair fiber/friction normal implicit"),
     ("pair implicit_rate", None, "pair_style fiber/friction implicit_rate -1\n", "implicit_rate = -1 is not allowed"),
+    ("pair friction_cutoff", None, "pair_style fiber/friction friction_cutoff 0\n", "friction_cutoff = 0 is not allowed"),
     ("pair normal", None, "pair_style fiber/friction normal soft\n", "normal soft is unknown; allowed: explicit"),
     ("negative mu_s", None, PAIR + "pair_coeff * * 1 20 -1\n", "mu_s = -1, mu_k = 0 are not allowed"),
     ("special bonds", None, "pair_style fiber/friction\npair_coeff * * 1 20\n" + FIX + "run 0\n",

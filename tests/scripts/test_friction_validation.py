@@ -9,8 +9,8 @@
    step stay at the level of the run.
 2. Paper Fig. 4 (straight rigid rods, N_seg 1, r_p 75): eta_sp / nL^3 is the
    same at nL^3 = 10, 20, 40 without friction; the friction effect is
-   printed (the paper's statement, no change at steady state, needs strains
-   far beyond this test).
+   printed (the paper's statement, no change at steady state, is not what
+   this short run from an isotropic start shows; see the pair doc).
 3. Paper Fig. 5 set (N_seg 5, r_p 75, nL^3 20, S_eff 0.05, mu_s 20): contacts
    per fiber <n_c> = 2 N_contacts / N_fib rise from theta_eq = 0 to 0.3
    (paper at steady state: 0.03 -> 1.12).
@@ -169,6 +169,11 @@ def fig4(res, base):
     # sets eta_sp differs between starts by its sampling error, a few percent
     res.check(spread < 0.05, "Fig. 4: eta_sp linear in nL^3 without friction (eta_sp/nL^3 within 5 %)",
               "spread %.3f" % spread)
+    # reported, not asserted: the paper finds no friction effect for straight
+    # rigid rods at steady state; here (isotropic start, 50 strain units,
+    # friction to the gap cutoff) friction raises eta_sp at nL^3 40
+    print("  friction effect (eta_sp mu_s 20 / mu_s 0): " +
+          ", ".join("nL^3 %d: %.3f" % (c, eta[(c, 20)] / eta[(c, 0)]) for c in (10, 20, 40)))
 
 
 def fig5(res, base):

@@ -313,3 +313,54 @@ TEST(Cluster, ImplicitNormalForce)
   EXPECT_LT((s.Fc[1] + Eigen::Vector3d(0, 0, 1.0)).norm(), 1e-14);    // its normal force is removed
   EXPECT_EQ(s.iterations, 2);
 }
+
+TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
+{
+  // five parallel 12-segment chains side by side, each segment touching its
+  // neighbours in the next chain: 48 contacts with implicit normal and
+  // friction rows; the same solve with S dense and sparse
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  std::vector<ClusterBody> bodies;
+  std::vector<ClusterJoint> joints;
+  std::vector<ClusterContact> contacts;
+  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+  for (int c = 0; c < 5; c++)
+    for (int s = 0; s < 12; s++) {
+      const Eigen::Vector3d x(2.0 * s, 0.0, 0.21 * c);
+      bodies.push_back(body(x, Eigen::Vector3d::UnitX(), Eigen::Vector3d(0.01 * c, 0.02 * std::sin(s), 0.0)));
+      if (s > 0) {
+        ClusterJoint J;
+        J.a = 12 * c + s - 1;
+        J.b = 12 * c + s;
+        set_hinge(J, q, q, Eigen::Quaterniond::Identity(), 5.0, 3.0, true, 0.01);
+        joints.push_back(J);
+      }
+      if (c > 0) {
+        ClusterContact C{12 * (c - 1) + s, 12 * c + s, {0.3, 0, 0.105}, {0.3, 0, -0.105}, {0, 0, 1}, 0.5, 20.0, 0.0,
+                         Eigen::Vector3d::Zero()};
+        C.compliance = 0.1;
+        contacts.push_back(C);
+      }
+    }
+  ClusterSolver dense, sparse;
+  dense.schur_dense_max = 1 << 30;
+  sparse.schur_dense_max = 0;
+  ClusterResult rd, rs;
+  dense.solve(flow, bodies, joints, contacts, rd);
+  sparse.solve(flow, bodies, joints, contacts, rs);
+  ASSERT_TRUE(rd.ok && rs.ok);
+  EXPECT_EQ(rd.iterations, rs.iterations);
+  for (size_t s = 0; s < bodies.size(); s++) {
+    EXPECT_LT((rd.Fc[s] - rs.Fc[s]).norm(), 1e-10 * (1 + rd.Fc[s].norm())) << s;
+    EXPECT_LT((rd.Tc[s] - rs.Tc[s]).norm(), 1e-10 * (1 + rd.Tc[s].norm())) << s;
+  }
+  int nstick = 0;
+  for (size_t c = 0; c < contacts.size(); c++) {
+    EXPECT_EQ(rd.contacts[c].stick, rs.contacts[c].stick);
+    nstick += rd.contacts[c].stick;
+    if (rd.contacts[c].stick) EXPECT_LT(rs.contacts[c].slip.norm(), 1e-11);
+  }
+  EXPECT_GT(nstick, 0);
+  EXPECT_LT(rs.residual, 1e-11);
+}
