@@ -30,6 +30,11 @@ constexpr double MY_PI = 3.14159265358979323846;
 enum { CONSTANT = 0, SCALED = 1 };
 // default gap cutoff: a h_c = 20, force below e^-20 = 2e-9 of F (MODEL.md 2.6)
 constexpr double DEFAULT_AHC = 20.0;
+// friction rows by default where a h < 5, F_N > e^-5 F = 0.0067 F: the
+// contacts the flow loads (a h ~ 3-5). The weak tail beyond (surfaces apart
+// by fluid) would stick at mu_s = 20 and give straight rigid rods a friction
+// effect the paper does not find (pair doc, "Friction range")
+constexpr double DEFAULT_AHF = 5.0;
 // normal implicit: by default contacts whose gap relaxation rate times dt
 // exceeds this get the implicit row; below it the explicit step errs by less
 // than (rate dt)^2 / 2 relative per step
@@ -113,7 +118,7 @@ void PairFiberFriction::settings(int narg, char **arg)
       friction_gap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(friction_gap > 0.0))
         error->all(FLERR, fmt::format("Pair style fiber/friction friction_cutoff = {} is not allowed; the gap "
-                                      "below which contacts have friction must be > 0 (default: the gap cutoff)",
+                                      "below which contacts have friction must be > 0 (default: 5/a)",
                                       arg[iarg + 1]));
     } else if (key == "implicit_rate") {
       implicit_rate_dt = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
@@ -369,7 +374,8 @@ void PairFiberFriction::compute(int eflag, int vflag)
       // rows of the constraint solve: friction (mu_s > 0), and the linearly
       // implicit normal force of stiff contacts, compliance 1/(a dt F_N)
       const bool implicit_row = normal_implicit && rate_dt > implicit_rate_dt;
-      const bool friction_row = mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 || h < friction_gap);
+      const bool friction_row =
+          mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 ? a * h < DEFAULT_AHF : h < friction_gap);
       if (friction_clusters && (friction_row || implicit_row)) {
         // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
         // centres of i and of the image j of the neighbor list

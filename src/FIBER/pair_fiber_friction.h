@@ -49,7 +49,7 @@ class PairFiberFriction : public Pair {
   int exclude_fiber;     // 1: no contacts between segments of one fiber
   int normal_implicit;   // 1: linearly implicit normal force of stiff contacts (MODEL.md 7.2)
   double implicit_rate_dt;    // ...of the contacts with gap relaxation rate * dt above this
-  double friction_gap;        // friction rows for gaps below this (< 0: the gap cutoff)
+  double friction_gap;        // friction rows for gaps below this (< 0: a h < 5)
   bool scaled;           // some type pair uses the scaled law
   double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff

@@ -102,10 +102,10 @@ TEST(Friction, StickHoldsTheContactPoint)
 
 TEST(Friction, FrictionCutoffLimitsTheFrictionRange)
 {
-  // F = 50: the pressed pair settles at the gap ln(100)/a = 0.023. By default
-  // every contact within the gap cutoff has friction rows: it sticks; with
-  // friction_cutoff 0.02 (below that gap) it has none and moves exactly as
-  // without friction
+  // F = 50: the pressed pair settles at the gap ln(100)/a = 0.023, a h = 4.6,
+  // inside the default friction range a h < 5: it sticks; with
+  // friction_cutoff 0.02 (below that gap) it has no friction row and moves
+  // exactly as without friction
   auto pressed = [](Lammps &L, const std::string &name, const std::string &pair, const std::string &mu) {
     const auto qi = quat_from_axis(1, 0, 0), qj = quat_from_axis(0, 1, 0);
     const double gap = 0.2 + std::log(50.0 / PUSH) / AN;
@@ -294,8 +294,11 @@ TEST(Friction, ResultDoesNotDependOnTheNumbering)
   // contacts and bodies enter the cluster solve in another order
   const std::string coeff = "pair_coeff * * scaled 900 20 20";
   Lammps A, B;
-  rod_suspension(A, "num_a.data", coeff, 2000);
-  rod_suspension(B, "num_b.data", coeff, 2000, true);
+  // friction out to the gap cutoff b = 0.04: more sticking contacts in this
+  // short run than the default range a h < 5
+  const std::string wide = "pair_style fiber/friction friction_cutoff 0.04";
+  rod_suspension(A, "num_a.data", coeff, 2000, false, 1, wide);
+  rod_suspension(B, "num_b.data", coeff, 2000, true, 1, wide);
   auto *move = A.fix("move");
   std::printf("[ numbering ] sticking %g sliding %g clusters %g\n", move->compute_vector(4), move->compute_vector(5),
               move->compute_vector(8));
@@ -368,8 +371,9 @@ TEST(Friction, RestartContinuesTheFrictionalRun)
   // coefficients (mu_s, mu_k) come back from the restart file
   const std::string coeff = "pair_coeff * * scaled 900 20 20";
   Lammps A, B;
-  rod_suspension(A, "rsf_a.data", coeff, 2000);
-  rod_suspension(B, "rsf_b.data", coeff, 1000);
+  const std::string wide = "pair_style fiber/friction friction_cutoff 0.04";    // as in the numbering test
+  rod_suspension(A, "rsf_a.data", coeff, 2000, false, 1, wide);
+  rod_suspension(B, "rsf_b.data", coeff, 1000, false, 1, wide);
   B.cmd("write_restart " + tmp("rsf.restart"));
   B.cmd("clear");
   B.cmd("read_restart " + tmp("rsf.restart"));
