@@ -8,9 +8,8 @@
    atoms, no NaN) and show no growth: joint gaps and the displacement per
    step stay at the level of the run.
 2. Paper Fig. 4 (straight rigid rods, N_seg 1, r_p 75): eta_sp / nL^3 is the
-   same at nL^3 = 10, 20, 40 without friction; the friction effect is
-   printed (the paper's statement, no change at steady state, is not what
-   this short run from an isotropic start shows; see the pair doc).
+   same at nL^3 = 10, 20, 40 without friction, and mu_s = 20 leaves it
+   unchanged (the default friction range of the loaded contacts).
 3. Paper Fig. 5 set (N_seg 5, r_p 75, nL^3 20, S_eff 0.05, mu_s 20): contacts
    per fiber <n_c> = 2 N_contacts / N_fib rise from theta_eq = 0 to 0.3
    (paper at steady state: 0.03 -> 1.12).
@@ -169,11 +168,16 @@ def fig4(res, base):
     # sets eta_sp differs between starts by its sampling error, a few percent
     res.check(spread < 0.05, "Fig. 4: eta_sp linear in nL^3 without friction (eta_sp/nL^3 within 5 %)",
               "spread %.3f" % spread)
-    # reported, not asserted: the paper finds no friction effect for straight
-    # rigid rods at steady state; here (isotropic start, 50 strain units,
-    # friction to the gap cutoff) friction raises eta_sp at nL^3 40
+    # the paper: friction does not change eta_sp of straight rigid fibers.
+    # With the default friction range (a h < 5, loaded contacts) the same
+    # starts give 1.000, 1.013, 1.039 (nL^3 10, 20, 40); friction out to the
+    # gap cutoff gave up to 1.40 at nL^3 40 (pair doc, 'Friction range')
+    ratios = [eta[(c, 20)] / eta[(c, 0)] for c in (10, 20, 40)]
     print("  friction effect (eta_sp mu_s 20 / mu_s 0): " +
-          ", ".join("nL^3 %d: %.3f" % (c, eta[(c, 20)] / eta[(c, 0)]) for c in (10, 20, 40)))
+          ", ".join("nL^3 %d: %.3f" % (c, r) for c, r in zip((10, 20, 40), ratios)))
+    worst = max(abs(r - 1) for r in ratios)
+    res.check(worst < 0.05, "Fig. 4: eta_sp of rigid rods unchanged by mu_s = 20 (within the 5 % of the linearity "
+              "check)", "worst %.3f" % worst)
 
 
 def fig5(res, base):
