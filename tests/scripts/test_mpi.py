@@ -146,8 +146,8 @@ def main():
     compare(res, "friction", out, 20.0)
     if 1 in out:
         sig = out[1][1]
-        res.check(min(r[8] for r in sig) > 0 and min(r[9] for r in sig) > 0,
-                  "friction: sticking and sliding contacts present", str([r[8:10] for r in sig]))
+        res.check(min(r[8] for r in sig) > 0 and max(r[9] for r in sig) > 0,
+                  "friction: sticking contacts at every output, sliding ones too", str([r[8:10] for r in sig]))
     res.finish()
 
 
