@@ -486,10 +486,20 @@ void PairFiberFriction::read_restart(FILE *fp)
     }
 }
 
+/* settings: h_c and exclude, then (files since the friction solve) a tag
+   and normal, implicit_rate, friction_cutoff. An older file has the first
+   coefficient flag (0 or 1) where the tag is: it is read again as such, and
+   the newer settings take their defaults. */
+
+namespace {
+constexpr int SETTINGS_TAG = 0x46494232;    // "FIB2"
+}
+
 void PairFiberFriction::write_restart_settings(FILE *fp)
 {
   fwrite(&hcut_global, sizeof(double), 1, fp);
   fwrite(&exclude_fiber, sizeof(int), 1, fp);
+  fwrite(&SETTINGS_TAG, sizeof(int), 1, fp);
   fwrite(&normal_implicit, sizeof(int), 1, fp);
   fwrite(&implicit_rate_dt, sizeof(double), 1, fp);
   fwrite(&friction_gap, sizeof(double), 1, fp);
@@ -500,9 +510,19 @@ void PairFiberFriction::read_restart_settings(FILE *fp)
   if (comm->me == 0) {
     utils::sfread(FLERR, &hcut_global, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &exclude_fiber, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &normal_implicit, sizeof(int), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &implicit_rate_dt, sizeof(double), 1, fp, nullptr, error);
-    utils::sfread(FLERR, &friction_gap, sizeof(double), 1, fp, nullptr, error);
+    int tag = 0;
+    utils::sfread(FLERR, &tag, sizeof(int), 1, fp, nullptr, error);
+    if (tag == SETTINGS_TAG) {
+      utils::sfread(FLERR, &normal_implicit, sizeof(int), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &implicit_rate_dt, sizeof(double), 1, fp, nullptr, error);
+      utils::sfread(FLERR, &friction_gap, sizeof(double), 1, fp, nullptr, error);
+    } else {
+      if (fseek(fp, -static_cast<long>(sizeof(int)), SEEK_CUR) != 0)
+        error->one(FLERR, "Pair fiber/friction: cannot read the settings of this restart file");
+      normal_implicit = 0;
+      implicit_rate_dt = DEFAULT_IMPLICIT_RATE_DT;
+      friction_gap = -1.0;
+    }
   }
   MPI_Bcast(&hcut_global, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&exclude_fiber, 1, MPI_INT, 0, world);

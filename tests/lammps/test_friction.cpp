@@ -442,3 +442,24 @@ TEST(Friction, TwoFibersShearedIntoContact)
     EXPECT_GT(atom->x[L.local(8)][2] - atom->x[L.local(3)][2], dz) << mu;    // the upper fiber passed over
   }
 }
+
+TEST(Friction, RestartKeepsThePairSettings)
+{
+  // normal implicit, implicit_rate and friction_cutoff come back from the
+  // restart file: implicit normal rows exist after read_restart
+  Lammps A;
+  Crossed c;
+  c.coeff = "5.0";
+  c.run = "run 0";
+  crossed_rods(A, "rskeep.data", c);
+  A.cmds("pair_style fiber/friction normal implicit implicit_rate 0.0 friction_cutoff 0.03\n"
+         "pair_coeff * * 2.0 200.0 5.0\nrun 0\nwrite_restart " + tmp("rskeep.restart"));
+  EXPECT_EQ(A.fix("move")->compute_vector(10), 1.0);    // one implicit normal row
+  Lammps B;
+  B.cmds("read_restart " + tmp("rskeep.restart") + "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\n"
+         "fix p2 two addforce 0.1 0 -0.5\nfix move all fiber/inertialess eta0 1.0 scheme euler\nrun 0");
+  EXPECT_EQ(B.fix("move")->compute_vector(10), 1.0);
+  EXPECT_EQ(B.fix("move")->compute_vector(4), 1.0);    // and the contact sticks (inside friction_cutoff)
+  for (int tag : {1, 2})
+    for (int k = 0; k < 3; k++) EXPECT_NEAR(A.lmp->atom->v[A.local(tag)][k], B.lmp->atom->v[B.local(tag)][k], 1e-14);
+}
