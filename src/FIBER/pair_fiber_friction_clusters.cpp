@@ -197,7 +197,8 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
     cluster_of_body[k] = find(fiber_slot[static_cast<tagint>(b[1])]);
   }
   // bodies and contacts grouped by cluster (root slot), tag order inside
-  std::vector<int> by_cluster(nb), rec_by_cluster(order);
+  by_cluster.resize(nb);
+  rec_by_cluster = order;
   std::iota(by_cluster.begin(), by_cluster.end(), 0);
   std::stable_sort(by_cluster.begin(), by_cluster.end(),
                    [this](int u, int v) { return cluster_of_body[u] < cluster_of_body[v]; });

@@ -64,7 +64,7 @@ class FrictionClusters : protected Pointers {
 
  private:
   std::vector<double> records, all_records, bodies_local, all_bodies;
-  std::vector<int> counts, displs, order, body_order, cluster_of_body, local_index;
+  std::vector<int> counts, displs, order, body_order, cluster_of_body, local_index, by_cluster, rec_by_cluster;
   std::vector<tagint> body_tags;
   std::vector<int> fiber_slot, parent;    // per fiber ID: slot in the union-find; per slot: parent
   std::vector<tagint> slot_mol;
