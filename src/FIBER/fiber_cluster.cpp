@@ -142,7 +142,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   }
   slip_force.assign(nc, Eigen::Vector3d::Zero());    // known kinetic forces on b
   dfn.assign(nc, 0.0);
-  out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, false});
+  out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
   out.ok = true;
   out.residual = 0.0;
   out.iterations = 0;
@@ -573,7 +573,8 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     st.dfn = C.compliance > 0.0 ? (pressed[c] ? dfn[c] : -C.fn) : 0.0;
     const Eigen::Vector3d u = (V.segment<3>(6 * C.b) + V.segment<3>(6 * C.b + 3).cross(C.rb) + C.image_velocity) -
         (V.segment<3>(6 * C.a) + V.segment<3>(6 * C.a + 3).cross(C.ra));
-    st.slip = u - C.n.dot(u) * C.n;
+    st.hdot = C.n.dot(u);
+    st.slip = u - st.hdot * C.n;
   }
 }
 

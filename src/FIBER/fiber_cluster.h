@@ -64,6 +64,7 @@ struct ContactState {
   bool stick;
   Eigen::Vector3d f;              // friction force on b (tangential)
   Eigen::Vector3d slip;           // tangential relative velocity of b against a
+  double hdot;                    // normal relative velocity n.(u_b - u_a): the rate of the gap
   double dfn;                     // implicit normal force change (on b along n), 0 if explicit
   bool separated;                 // implicit normal force clamped at zero
 };

@@ -81,7 +81,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
 
   time_integrate = 1;
   vector_flag = 1;
-  size_vector = 11;
+  size_vector = 12;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -483,8 +483,10 @@ void FixFiberInertialess::reset_dt()
    friction solve of the last solve (0 without static friction): 5 sticking
    and 6 sliding contacts, 7 active-set passes (largest over the clusters),
    8 largest residual of the solved rows, 9 clusters, 10 segments in the
-   largest cluster, 11 contacts with an implicit normal row (the same on
-   every rank: every rank solves every cluster)
+   largest cluster, 11 contacts with an implicit normal row, 12 the largest
+   change of a gap in one step, |n.(u_b - u_a)| dt, over the contacts of the
+   solve (MODEL.md 7.1: keep it small against the radius) (the same on every
+   rank: every rank solves every cluster)
 ------------------------------------------------------------------------- */
 
 double FixFiberInertialess::compute_vector(int n)

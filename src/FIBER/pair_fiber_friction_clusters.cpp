@@ -293,6 +293,9 @@ void FrictionClusters::solve(const FiberNumerics::AmbientFlow &flow, FixFiberIne
       const FiberNumerics::ContactState &st = result.contacts[q - kr0];
       if (r[14] > 0.0) stats[st.stick ? 0 : 1] += 1.0;
       if (r[19] > 0.0) stats[6] += 1.0;
+      // change of the gap per step, the accuracy control of MODEL.md 7.1
+      // (|dh| small against b); in units of the gap's distance
+      stats[7] = std::max(stats[7], std::fabs(st.hdot) * dt);
       // contact force on b from the solve: friction + change of an implicit
       // normal force
       const Eigen::Vector3d fb = st.f + st.dfn * vec(r + 10), dx = vec(r + 16);

@@ -59,8 +59,8 @@ class FrictionClusters : protected Pointers {
   double virial[6];     // friction part of the contact virial (rank 0 holds it all)
   // 1 sticking, 2 sliding contacts, 3 active-set passes (max over clusters),
   // 4 max residual, 5 clusters, 6 segments in the largest cluster, 7 contacts
-  // with an implicit normal row
-  double stats[7];
+  // with an implicit normal row, 8 largest |dh/dt| dt over the solved contacts
+  double stats[8];
 
  private:
   std::vector<double> records, all_records, bodies_local, all_bodies;

@@ -10,6 +10,7 @@
 
 #include "atom_vec_fiberseg.h"
 #include "domain.h"
+#include "update.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_contact.h"
 
@@ -61,6 +62,21 @@ Eigen::Vector3d slip(Lammps &L, const Eigen::Vector3d &shift = Eigen::Vector3d::
   return u - c.n.dot(u) * c.n;
 }
 
+// the rate of the gap, n.(u_2 - u_1) at the contact point
+double gap_rate(Lammps &L)
+{
+  auto *atom = L.lmp->atom;
+  double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
+  const int i = L.local(1), j = L.local(2);
+  const Eigen::Vector3d xi(atom->x[i]), xj(atom->x[j]);
+  const auto c = FiberNumerics::segment_contact(xi, FiberNumerics::quat_axis(q[i]), 1.0, xj,
+                                                FiberNumerics::quat_axis(q[j]), 1.0);
+  const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj);
+  const Eigen::Vector3d u = (Eigen::Vector3d(atom->v[j]) + Eigen::Vector3d(atom->omega[j]).cross(mid - xj)) -
+      (Eigen::Vector3d(atom->v[i]) + Eigen::Vector3d(atom->omega[i]).cross(mid - xi));
+  return c.n.dot(u);
+}
+
 Eigen::Vector3d friction_on(Lammps &L, int tag)
 {
   int dim;
@@ -91,6 +107,10 @@ TEST(Friction, StickHoldsTheContactPoint)
   EXPECT_EQ(move->compute_vector(8), 1.0);    // one cluster
   EXPECT_EQ(move->compute_vector(9), 2.0);    // of two segments
   EXPECT_LT(slip(L).norm(), 1e-13 * free_slip);
+  // output 12: the change of the gap in one step, |hdot| dt
+  const double hdt = std::fabs(gap_rate(L)) * L.lmp->update->dt;
+  EXPECT_GT(hdt, 0.0);
+  EXPECT_NEAR(move->compute_vector(11), hdt, 1e-12 * hdt + 1e-300);
   // the friction pair is equal and opposite, tangential, inside the disc
   const Eigen::Vector3d f1 = friction_on(L, 1), f2 = friction_on(L, 2);
   EXPECT_LT((f1 + f2).norm(), 1e-15);
