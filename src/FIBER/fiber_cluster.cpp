@@ -89,20 +89,22 @@ void ClusterSolver::piece(const Rows &R, bool side_b, int s, Eigen::Matrix<doubl
   GM.topRightCorner(R.k, 3) = G.topRightCorner(R.k, 3) * Mr[s];
 }
 
-/* S_AA lam_A = b_A with the regularised friction diagonal and refinement */
+namespace {
+/* x = A^-1 b from the factorisation of A_reg = A + diag(reg) (reg: the
+   regularised friction rows; A_reg given by its lower triangle), with two
+   refinement steps x += A_reg^-1 (b - A x) that remove the bias of reg */
 
-bool ClusterSolver::solve_active(int na)
+template <class Factor, class Matrix>
+void refined_solve(const Factor &factor, const Matrix &A_reg, const Eigen::VectorXd &reg, const Eigen::VectorXd &b,
+                   Eigen::VectorXd &x)
 {
-  (void) na;
-  Eigen::LLT<Eigen::MatrixXd> llt(SA);
-  if (llt.info() != Eigen::Success) return false;
-  lamA = llt.solve(bA);
+  x = factor.solve(b);
   for (int it = 0; it < 2; it++) {
-    const Eigen::VectorXd r = bA - SA.selfadjointView<Eigen::Lower>() * lamA + regA.cwiseProduct(lamA);
-    lamA += llt.solve(r);
+    const Eigen::VectorXd r = b - A_reg.template selfadjointView<Eigen::Lower>() * x + reg.cwiseProduct(x);
+    x += factor.solve(r);
   }
-  return true;
 }
+}    // namespace
 
 void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
                           const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
@@ -467,7 +469,9 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
             if (active_index[j] >= 0) SA(active_index[i], active_index[j]) = S(i, j);
         }
         SA.diagonal() += regA;
-        ok = solve_active(na);
+        const Eigen::LLT<Eigen::MatrixXd> llt(SA);
+        ok = llt.info() == Eigen::Success;
+        if (ok) refined_solve(llt, SA, regA, bA, lamA);
       } else {
         SW.ta.clear();
         for (const auto &t : SW.t)
@@ -479,13 +483,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
         SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
         SW.ldlt.compute(SW.SA);
         ok = SW.ldlt.info() == Eigen::Success;
-        if (ok) {
-          lamA = SW.ldlt.solve(bA);
-          for (int it = 0; it < 2; it++) {
-            const Eigen::VectorXd r = bA - SW.SA.selfadjointView<Eigen::Lower>() * lamA + regA.cwiseProduct(lamA);
-            lamA += SW.ldlt.solve(r);
-          }
-        }
+        if (ok) refined_solve(SW.ldlt, SW.SA, regA, bA, lamA);
       }
       if (!ok) {
         out.ok = false;

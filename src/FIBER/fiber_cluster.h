@@ -133,7 +133,6 @@ class ClusterSolver {
   void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
   void piece(const Rows &R, bool side_b, int s, Eigen::Matrix<double, 6, 6> &GM) const;
   int find(int c);
-  bool solve_active(int na);
 
  public:
   ClusterSolver();
