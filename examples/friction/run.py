@@ -34,7 +34,7 @@ except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 import lammps_fiber
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, run_input
+from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
@@ -193,9 +193,7 @@ def main():
         if getattr(a, k) is None:
             setattr(a, k, mode[k])
     a.mu = sorted(set(a.mu))
-    for name in ("strain", "zeta", "nl3", "dt", "seff"):
-        if not getattr(a, name) > 0:
-            ap.error(f"--{name} = {getattr(a, name)} must be > 0")
+    require(ap, a, positive=("strain", "zeta", "nl3", "dt", "seff"))
     if min(a.mu) < 0:
         ap.error("--mu values must be >= 0")
     if a.nevery < 1 or a.seed < 0:

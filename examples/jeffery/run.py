@@ -22,7 +22,7 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, run_input
+from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
@@ -85,11 +85,7 @@ def main():
     ap.add_argument("--tol", type=float, default=1e-3, help="pass tolerance on relative errors")
     ap.add_argument("--no-plot", action="store_true", help="skip jeffery.png")
     a = ap.parse_args()
-    for name in ("strain", "dt", "gdot", "tol"):
-        if not getattr(a, name) > 0:
-            ap.error(f"--{name} = {getattr(a, name)} must be > 0")
-    if a.every < 1:
-        ap.error(f"--every = {a.every} must be >= 1")
+    require(ap, a, positive=("strain", "dt", "gdot", "tol"), counts=("every",))
     os.chdir(HERE)
 
     r_e = RE_FACTOR * HALFLEN / RADIUS

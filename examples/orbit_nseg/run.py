@@ -29,7 +29,7 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, run_input
+from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
@@ -145,11 +145,7 @@ def main():
                     help="pass tolerance on |T/T_closed - 1| (default 1e-3)")
     ap.add_argument("--no-plot", action="store_true", help="skip orbit_nseg.png")
     a = ap.parse_args()
-    for name in ("periods", "dt", "seff", "tol"):
-        if not getattr(a, name) > 0:
-            ap.error(f"--{name} = {getattr(a, name)} must be > 0")
-    if a.every < 1:
-        ap.error(f"--every = {a.every} must be >= 1")
+    require(ap, a, positive=("periods", "dt", "seff", "tol"), counts=("every",))
     if any(n < 1 for n in a.nseg):
         ap.error("--nseg values must be >= 1")
     if a.periods < 0.6:

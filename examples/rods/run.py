@@ -24,7 +24,7 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, run_input
+from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
@@ -91,12 +91,7 @@ def main():
                     help="pass tolerance of compute vs Eq. 11 from orientations (relative)")
     ap.add_argument("--no-plot", action="store_true", help="skip rods.png")
     a = ap.parse_args()
-    for name in ("rp", "box", "periods", "dt", "gdot", "tol"):
-        if not getattr(a, name) > 0:
-            ap.error(f"--{name} = {getattr(a, name)} must be > 0")
-    for name in ("n", "nevery"):
-        if getattr(a, name) < 1:
-            ap.error(f"--{name} = {getattr(a, name)} must be >= 1")
+    require(ap, a, positive=("rp", "box", "periods", "dt", "gdot", "tol"), counts=("n", "nevery"))
     os.chdir(HERE)
 
     r_e = RE_FACTOR * a.rp                 # one segment: r_ps = r_p

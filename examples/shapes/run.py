@@ -27,7 +27,7 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, run_input
+from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
@@ -208,9 +208,7 @@ def main():
                     help="strains drawn in shapes.png (default 0 25 50 75 100)")
     ap.add_argument("--no-plot", action="store_true", help="skip shapes.png")
     a = ap.parse_args()
-    for name in ("strain", "dt", "seff"):
-        if not getattr(a, name) > 0:
-            ap.error(f"--{name} = {getattr(a, name)} must be > 0")
+    require(ap, a, positive=("strain", "dt", "seff"))
     if a.every < 1 or a.dumpevery < 1 or a.dumpevery % a.every:
         ap.error("--every and --dumpevery must be >= 1, --dumpevery a multiple of --every")
     if len(a.show) < 2:

@@ -39,3 +39,14 @@ def add_exe_option(parser):
     parser.add_argument("--exe", nargs="?", const="auto", default=None,
                         help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "
                              "<repo>/build) instead of the Python module")
+
+
+def require(parser, args, positive=(), counts=()):
+    """Refuse example options out of range: each of 'positive' must be > 0,
+    each of 'counts' >= 1 (parser.error names the option and its value)."""
+    for name in positive:
+        if not getattr(args, name) > 0:
+            parser.error(f"--{name} = {getattr(args, name)} must be > 0")
+    for name in counts:
+        if getattr(args, name) < 1:
+            parser.error(f"--{name} = {getattr(args, name)} must be >= 1")
