@@ -25,7 +25,8 @@ add_library(fiber_numerics STATIC
   src/FIBER/fiber_flow.cpp
   src/FIBER/fiber_chain.cpp
   src/FIBER/fiber_segment_contact.cpp
-  src/FIBER/fiber_cluster.cpp)
+  src/FIBER/fiber_cluster.cpp
+  src/FIBER/fiber_velocity_solve.cpp)
 target_include_directories(fiber_numerics PUBLIC src/FIBER)
 target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 
@@ -35,7 +36,7 @@ add_library(fiber SHARED
   src/FIBER/fix_fiber_inertialess.cpp
   src/FIBER/fix_fiber_joint.cpp
   src/FIBER/pair_fiber_friction.cpp
-  src/FIBER/pair_fiber_friction_clusters.cpp
+  src/FIBER/fiber_solve_exchange.cpp
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/compute_fiber_contact_atom.cpp
   src/FIBER/fiber_register.cpp)

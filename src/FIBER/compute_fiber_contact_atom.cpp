@@ -6,15 +6,17 @@
 
 #include "atom.h"
 #include "error.h"
+#include "fix.h"
 #include "force.h"
 #include "memory.h"
+#include "modify.h"
 #include "pair.h"
 #include "update.h"
 
 using namespace LAMMPS_NS;
 
 ComputeFiberContactAtom::ComputeFiberContactAtom(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), pair(nullptr), nmax(0), values(nullptr)
+    Compute(lmp, narg, arg), pair(nullptr), integrator(nullptr), nmax(0), values(nullptr)
 {
   if (narg != 3) error->all(FLERR, "Compute fiber/contact/atom takes no arguments; usage: compute ID group fiber/contact/atom");
   peratom_flag = 1;
@@ -30,6 +32,8 @@ void ComputeFiberContactAtom::init()
 {
   pair = force->pair_match("fiber/friction", 1, 0);
   if (!pair) error->all(FLERR, "Compute fiber/contact/atom needs pair_style fiber/friction");
+  const int ifix = modify->find_fix_by_style("^fiber/inertialess$");
+  integrator = ifix >= 0 ? modify->fix[ifix] : nullptr;
 }
 
 void ComputeFiberContactAtom::compute_peratom()
@@ -42,7 +46,8 @@ void ComputeFiberContactAtom::compute_peratom()
   }
   int dim;
   double **fc = static_cast<double **>(pair->extract("fcontact", dim));
-  double **ff = static_cast<double **>(pair->extract("ffriction", dim));    // nullptr without friction
+  // contact forces of the velocity solve (friction, implicit normal changes)
+  double **ff = integrator ? static_cast<double **>(integrator->extract("friction_force", dim)) : nullptr;
   const int *mask = atom->mask;
   for (int i = 0; i < atom->nlocal; i++) {
     const bool in = (mask[i] & groupbit) && fc;

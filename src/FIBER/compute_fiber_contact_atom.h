@@ -27,6 +27,7 @@ class ComputeFiberContactAtom : public Compute {
 
  private:
   class Pair *pair;
+  class Fix *integrator;    // fix fiber/inertialess: the contact forces of its solve
   int nmax;
   double **values;
 };

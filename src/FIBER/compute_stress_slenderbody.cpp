@@ -11,6 +11,7 @@
 #include "fiber_flow.h"
 #include "fiber_quaternion.h"
 #include "fix_fiber_inertialess.h"
+#include "fix_fiber_joint.h"
 #include "fmt/format.h"
 #include "force.h"
 #include "modify.h"
@@ -35,7 +36,7 @@ int axis_index(char c)
 /* ---------------------------------------------------------------------- */
 
 ComputeStressSlenderbody::ComputeStressSlenderbody(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr), contacts(nullptr),
+    Compute(lmp, narg, arg), rp_fixed(-1.0), flow_dir(0), grad_dir(2), integrator(nullptr), joint(nullptr), contacts(nullptr),
     maxmol(0), multi_segment(false), min_image_centroids(false)
 {
   const std::string usage = "; usage: compute ID group stress/slenderbody [rp <r_p>] "
@@ -83,6 +84,8 @@ void ComputeStressSlenderbody::init()
   if (!integrator)
     error->all(FLERR, "Compute stress/slenderbody needs fix fiber/inertialess (it takes the "
                       "viscosity eta0 from it)");
+  const int ijoint = modify->find_fix_by_style("^fiber/joint$");
+  joint = ijoint >= 0 ? static_cast<FixFiberJoint *>(modify->fix[ijoint]) : nullptr;
   contacts = force->pair_match("fiber/friction", 1, 0);
   if (contacts && groupbit != 1)
     error->all(FLERR, "Compute stress/slenderbody with pair_style fiber/friction needs group all: its "
@@ -140,14 +143,14 @@ void ComputeStressSlenderbody::fiber_geometry()
   centroid.assign(multi_segment ? 3 * nf : 0, 0.0);
   ref_local.assign(multi_segment ? 3 * nf : 0, 0.0);
   ref.assign(multi_segment ? 3 * nf : 0, 0.0);
-  // jointed fibers get their centroids along the joints (prev/next, set by
-  // fix fiber/joint, whose init runs before this one); others by minimum image
+  // jointed fibers get their centroids along the joints (from fix
+  // fiber/joint, whose init has set prev/next); others by minimum image
   min_image_centroids = false;
   if (multi_segment) {
     const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
     int loose = 0, any;
     for (int i = 0; i < nlocal; i++)
-      if ((mask[i] & groupbit) && count[molecule[i]] > 1 && !prev[i] && !next[i]) loose = 1;
+      if ((mask[i] & groupbit) && count[molecule[i]] > 1 && (!joint || (!prev[i] && !next[i]))) loose = 1;
     MPI_Allreduce(&loose, &any, 1, MPI_INT, MPI_MAX, world);
     min_image_centroids = any != 0;
   }
@@ -189,37 +192,16 @@ void ComputeStressSlenderbody::fiber_centroids()
   MPI_Allreduce(centroid_local.data(), centroid.data(), n3, MPI_DOUBLE, MPI_SUM, world);
 }
 
-/* dr_i = x_i - r_c of local atom i. Jointed fibers (fix fiber/joint has set
-   prev/next, and the communication cutoff holds whole fibers): the centroid
-   of the chain of closest images around i, exact in any box. Otherwise the
-   minimum-image centroid of fiber_centroids() (fibers shorter than half the
-   box along each axis). */
+/* dr_i = x_i - r_c of local atom i. Jointed fibers: from fix fiber/joint,
+   which has each fiber in one unwrapped frame (exact in any box); others:
+   the minimum-image centroid of fiber_centroids() (fibers shorter than half
+   the box along each axis). */
 
-void ComputeStressSlenderbody::offset_from_centroid(int i, Eigen::Vector3d &dr)
+void ComputeStressSlenderbody::offset_from_centroid(int i, double **joint_offsets, Eigen::Vector3d &dr)
 {
   const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
-  double **x = atom->x;
-  if (prev && (prev[i] || next[i])) {
-    int cur = i;
-    for (int guard = 0; prev[cur] && guard <= count[atom->molecule[i]]; guard++) {
-      const int j = atom->map(prev[cur]);
-      if (j < 0) break;
-      cur = domain->closest_image(cur, j);
-    }
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int n = 0;
-    while (cur >= 0 && n <= count[atom->molecule[i]]) {
-      sum += Eigen::Map<const Eigen::Vector3d>(x[cur]);
-      n++;
-      if (!next[cur]) break;
-      const int j = atom->map(next[cur]);
-      cur = j < 0 ? -1 : domain->closest_image(cur, j);
-    }
-    if (n != count[atom->molecule[i]])
-      error->one(FLERR, fmt::format("Compute stress/slenderbody: the joints of fiber {} do not reach all "
-                                    "its segments from segment {} (communication cutoff shorter than "
-                                    "the fiber?)", atom->molecule[i], atom->tag[i]));
-    dr = Eigen::Map<const Eigen::Vector3d>(x[i]) - sum / n;
+  if (joint_offsets && (prev[i] || next[i])) {
+    dr = Eigen::Map<const Eigen::Vector3d>(joint_offsets[i]);
     return;
   }
   double d[3];
@@ -256,10 +238,11 @@ void ComputeStressSlenderbody::compute_vector()
   // dr_i of every segment once, for terms (b) and (c)
   if (multi_segment) {
     offsets.resize(3 * static_cast<size_t>(atom->nlocal));
+    double **joint_offsets = joint ? joint->centroid_offsets() : nullptr;
     Eigen::Vector3d dr;
     for (int i = 0; i < atom->nlocal; i++) {
       if (!(atom->mask[i] & groupbit) || atom->molecule[i] <= 0 || atom->molecule[i] > maxmol) continue;
-      offset_from_centroid(i, dr);
+      offset_from_centroid(i, joint_offsets, dr);
       for (int k = 0; k < 3; k++) offsets[3 * i + k] = dr[k];
     }
   }
@@ -301,9 +284,13 @@ void ComputeStressSlenderbody::compute_vector()
     int dim;
     const double *W = static_cast<double *>(contacts->extract("contact_virial", dim));
     double **fc = static_cast<double **>(contacts->extract("fcontact", dim));
-    double **ff = static_cast<double **>(contacts->extract("ffriction", dim));    // friction, if any
+    // the contact forces of the velocity solve (friction, changes of
+    // implicit normal forces), if it had contact rows
+    double **ff = static_cast<double **>(integrator->extract("friction_force", dim));
+    const double *Wf = static_cast<double *>(integrator->extract("friction_virial", dim));
     Eigen::Matrix3d C;
     C << W[0], W[3], W[4], W[3], W[1], W[5], W[4], W[5], W[2];
+    C += (Eigen::Matrix3d() << Wf[0], Wf[3], Wf[4], Wf[3], Wf[1], Wf[5], Wf[4], Wf[5], Wf[2]).finished();
     if (multi_segment && fc) {
       for (int i = 0; i < nlocal; i++) {
         if (!(mask[i] & groupbit)) continue;

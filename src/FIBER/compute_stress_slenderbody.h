@@ -31,6 +31,7 @@ class ComputeStressSlenderbody : public Compute {
   double rp_fixed;        // > 0: fiber aspect ratio given by the user
   int flow_dir, grad_dir; // shear plane for eta_sp and N1 (default x flow, z gradient)
   class FixFiberInertialess *integrator;
+  class FixFiberJoint *joint;
   class Pair *contacts;    // pair_style fiber/friction, if defined: term (c)
 
   // per fiber (index = molecule ID), identical on all ranks; geometry is static
@@ -46,7 +47,7 @@ class ComputeStressSlenderbody : public Compute {
   void fiber_geometry();
   void fiber_centroids();
   void relative_position(int i, double *d) const;
-  void offset_from_centroid(int i, Eigen::Vector3d &dr);
+  void offset_from_centroid(int i, double **joint_offsets, Eigen::Vector3d &dr);
 };
 
 }    // namespace LAMMPS_NS

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-only
 #include "fiber_cluster.h"
 
+#include "fiber_chain.h"
 #include "fiber_hinge.h"
 #include "fiber_small_matrix.h"
 
@@ -32,6 +33,21 @@ void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quate
 namespace {
 using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 using Sparse = Eigen::SparseMatrix<double>;
+
+/* x = A^-1 b from the factorisation of A_reg = A + diag(reg) (reg: the
+   regularised friction rows; A_reg given by its lower triangle), with two
+   refinement steps x += A_reg^-1 (b - A x) that remove the bias of reg */
+template <class Factor, class Matrix>
+void refined_solve(const Factor &factor, const Matrix &A_reg, const Eigen::VectorXd &reg, const Eigen::VectorXd &b,
+                   Eigen::VectorXd &x, Eigen::VectorXd &r)
+{
+  x = factor.solve(b);
+  for (int it = 0; it < 2; it++) {
+    r.noalias() = b - A_reg.template selfadjointView<Eigen::Lower>() * x;
+    r += reg.cwiseProduct(x);
+    x += factor.solve(r);
+  }
+}
 }    // namespace
 
 // the Schur complement of a large cluster: triplets of S (lower), its
@@ -41,33 +57,45 @@ struct ClusterSolver::SchurWork {
   Eigen::VectorXd diag;
   Sparse SA;
   Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
-};
-
-// the joint rows of one fiber: W_K = J_K M J_K^T + C_K and its factorisation
-struct ClusterSolver::Component {
-  std::vector<int> rows;    // indices into jrows
-  int n = 0;                // number of rows
-  bool dense = true;
-  Eigen::MatrixXd W;
   Eigen::LLT<Eigen::MatrixXd> llt;
-  std::vector<Eigen::Triplet<double>> t;
-  Sparse Ws;
-  Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
-  Eigen::MatrixXd solve(const Eigen::MatrixXd &b) const { return dense ? Eigen::MatrixXd(llt.solve(b)) : Eigen::MatrixXd(ldlt.solve(b)); }
 };
 
-ClusterSolver::ClusterSolver() : schur(new SchurWork), schur_work(*schur) {}
+// the joint rows of one fiber (joints between consecutive bodies), W_K = J_K
+// M J_K^T + C_K and its block-tridiagonal factor
+struct ClusterSolver::Chain {
+  std::vector<int> rows;    // jrows of the chain, in order
+  int first_body = 0, nbody = 0;
+  int B = 3;                // block size: 3, or 6 with implicit hinges
+  int n = 0;                // number of rows
+  std::vector<LinkPieces> pieces;
+  std::vector<Eigen::Matrix3d> C;
+  std::vector<Block<3>> d3, l3;
+  std::vector<Block<6>> d6, l6;
+  std::vector<TridiagonalFactor<3>> f3;
+  std::vector<TridiagonalFactor<6>> f6;
+  template <int BB> bool factor(std::vector<Block<BB>> &d, std::vector<Block<BB>> &l, std::vector<TridiagonalFactor<BB>> &f)
+  {
+    const int nj = nbody - 1;
+    d.resize(nj);
+    l.resize(nj);
+    if (static_cast<int>(f.size()) < nj) f.resize(nj);
+    assemble_chain_matrix<BB>(nbody, pieces.data(), C.data(), d.data(), l.data());
+    return factor_block_tridiagonal<BB>(nj, d.data(), l.data(), f.data());
+  }
+  bool factor() { return B == 6 ? factor<6>(d6, l6, f6) : factor<3>(d3, l3, f3); }
+  void solve(double *x) const
+  {
+    if (B == 6) solve_block_tridiagonal<6>(nbody - 1, f6.data(), x);
+    else solve_block_tridiagonal<3>(nbody - 1, f3.data(), x);
+  }
+};
+
+ClusterSolver::ClusterSolver() : schur(new SchurWork) {}
 
 ClusterSolver::~ClusterSolver()
 {
-  for (Component *c : comps) delete c;
+  for (Chain *c : chains) delete c;
   delete schur;
-}
-
-int ClusterSolver::find(int c)
-{
-  while (comp_parent[c] != c) c = comp_parent[c] = comp_parent[comp_parent[c]];
-  return c;
 }
 
 void ClusterSolver::mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const
@@ -82,47 +110,44 @@ void ClusterSolver::mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &
 
 /* G M of rows R on body s (G = Ga or Gb): the body's piece of J M */
 
-void ClusterSolver::piece(const Rows &R, bool side_b, int s, Eigen::Matrix<double, 6, 6> &GM) const
+void ClusterSolver::piece(const Rows &R, bool side_b, int s, Mat6 &GM) const
 {
   const Mat6 &G = side_b ? R.Gb : R.Ga;
   GM.topLeftCorner(R.k, 3) = G.topLeftCorner(R.k, 3) * Mt[s];
   GM.topRightCorner(R.k, 3) = G.topRightCorner(R.k, 3) * Mr[s];
 }
 
-namespace {
-/* x = A^-1 b from the factorisation of A_reg = A + diag(reg) (reg: the
-   regularised friction rows; A_reg given by its lower triangle), with two
-   refinement steps x += A_reg^-1 (b - A x) that remove the bias of reg */
-
-template <class Factor, class Matrix>
-void refined_solve(const Factor &factor, const Matrix &A_reg, const Eigen::VectorXd &reg, const Eigen::VectorXd &b,
-                   Eigen::VectorXd &x)
+Eigen::Map<Eigen::MatrixXd> ClusterSolver::coupling_B(const Coupling &cp)
 {
-  x = factor.solve(b);
-  for (int it = 0; it < 2; it++) {
-    const Eigen::VectorXd r = b - A_reg.template selfadjointView<Eigen::Lower>() * x + reg.cwiseProduct(x);
-    x += factor.solve(r);
-  }
+  return {pool.data() + cp.pool, chains[cp.chain]->n, crows[cp.row].k};
 }
-}    // namespace
 
-void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
-                          const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
-                          ClusterResult &out)
+Eigen::Map<Eigen::MatrixXd> ClusterSolver::coupling_Y(const Coupling &cp)
 {
-  const int nb = static_cast<int>(bodies.size()), nc = static_cast<int>(contacts.size()), nv = 6 * nb;
-  const int nj = static_cast<int>(joints.size());
-  // mobilities and free velocities (MODEL.md 2.4); explicit hinge torques are
-  // known torques (+Y on a, -Y on b)
+  const int n = chains[cp.chain]->n, k = crows[cp.row].k;
+  return {pool.data() + cp.pool + static_cast<size_t>(n) * k, n, k};
+}
+
+/* ----------------------------------------------------------------------
+   1. mobilities and free velocities (MODEL.md 2.4); explicit hinge torques
+   are known torques (+Y on a, -Y on b); the joint rows
+------------------------------------------------------------------------- */
+
+bool ClusterSolver::set_bodies(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
+                               const std::vector<ClusterJoint> &joints)
+{
+  const int nb = static_cast<int>(bodies.size()), nj = static_cast<int>(joints.size());
   Mt.resize(nb);
   Mr.resize(nb);
-  V0.resize(nv);
-  gY.setZero(nv);
-  for (const ClusterJoint &J : joints)
+  V0.resize(6 * nb);
+  g_hinge.setZero(6 * nb);
+  for (const ClusterJoint &J : joints) {
+    if (J.b != J.a + 1 || J.a < 0 || J.b >= nb) return false;    // joints form chains of consecutive bodies
     if (!J.implicit) {
-      gY.segment<3>(6 * J.a + 3) += J.Y;
-      gY.segment<3>(6 * J.b + 3) -= J.Y;
+      g_hinge.segment<3>(6 * J.a + 3) += J.Y;
+      g_hinge.segment<3>(6 * J.b + 3) -= J.Y;
     }
+  }
   for (int s = 0; s < nb; s++) {
     const ClusterBody &B = bodies[s];
     Mt[s] = axial(B.p, B.m.mu_t_par, B.m.mu_t_perp);
@@ -130,49 +155,6 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     V0.segment<3>(6 * s) = flow.velocity(B.x) + Mt[s] * B.F;
     V0.segment<3>(6 * s + 3) = flow.Omega + B.m.lambda * B.p.cross(flow.E * B.p) + Mr[s] * B.T;
   }
-  Tb.resize(nc);
-  for (int c = 0; c < nc; c++) {
-    const Eigen::Vector3d t1 = contacts[c].n.unitOrthogonal();
-    Tb[c].col(0) = t1;
-    Tb[c].col(1) = contacts[c].n.cross(t1);
-  }
-  stick.resize(nc);
-  pressed.resize(nc);
-  for (int c = 0; c < nc; c++) {
-    stick[c] = contacts[c].mu_s > 0.0;    // mu_s = 0: no friction row at all
-    pressed[c] = contacts[c].compliance > 0.0;
-  }
-  slip_force.assign(nc, Eigen::Vector3d::Zero());    // known kinetic forces on b
-  dfn.assign(nc, 0.0);
-  out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
-  out.ok = true;
-  out.residual = 0.0;
-  out.iterations = 0;
-
-  // components of the joint graph (fibers)
-  comp_parent.resize(nb);
-  for (int s = 0; s < nb; s++) comp_parent[s] = s;
-  for (const ClusterJoint &J : joints) {
-    const int ra = find(J.a), rb = find(J.b);
-    if (ra != rb) comp_parent[std::max(ra, rb)] = std::min(ra, rb);
-  }
-  body_comp.assign(nb, -1);
-  std::vector<int> &root_comp = active_index;    // scratch
-  root_comp.assign(nb, -1);
-  int ncomp = 0;
-  for (const ClusterJoint &J : joints) {
-    const int r = find(J.a);
-    if (root_comp[r] < 0) root_comp[r] = ncomp++;
-  }
-  for (int s = 0; s < nb; s++)
-    if (root_comp[find(s)] >= 0) body_comp[s] = root_comp[find(s)];
-  while (static_cast<int>(comps.size()) < ncomp) comps.push_back(new Component);
-  for (int K = 0; K < ncomp; K++) {
-    comps[K]->rows.clear();
-    comps[K]->n = 0;
-  }
-
-  // joint rows: 3, or 6 with implicit hinges; offsets within the component
   jrows.resize(nj);
   jbody.resize(nb);
   cbody.resize(nb);
@@ -184,13 +166,11 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     const ClusterJoint &J = joints[k];
     const ClusterBody &A = bodies[J.a], &B = bodies[J.b];
     Rows &R = jrows[k];
-    Component &Kc = *comps[body_comp[J.a]];
     R.a = J.a;
     R.b = J.b;
     R.k = J.implicit ? 6 : 3;
-    R.off = Kc.n;
     R.src = k;
-    R.kind = 0;
+    R.kind = Rows::Joint;
     R.Ga.setZero();
     R.Gb.setZero();
     R.C.setZero();
@@ -208,57 +188,71 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       R.C.block<3, 3>(3, 3) = J.C;
       R.rhs.tail<3>() = J.C * J.Y;
     }
-    Kc.n += R.k;
-    Kc.rows.push_back(k);
     jbody[J.a].emplace_back(k, false);
     jbody[J.b].emplace_back(k, true);
   }
-  // factorise every component once: W_K = J_K M J_K^T + C_K
-  Eigen::Matrix<double, 6, 6> GM;
-  for (int K = 0; K < ncomp; K++) {
-    Component &Kc = *comps[K];
-    Kc.dense = Kc.n <= COMP_DENSE_MAX;
-    if (Kc.dense) Kc.W.setZero(Kc.n, Kc.n);
-    Kc.t.clear();
-    for (const int k : Kc.rows) {
-      const Rows &R1 = jrows[k];
-      for (const int s : {R1.a, R1.b})
-        for (const auto &e2 : jbody[s]) {
-          const Rows &R2 = jrows[e2.first];
-          if (!Kc.dense && R1.off < R2.off) continue;    // lower triangle only
-          piece(R1, s == R1.b, s, GM);
-          const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6> Bk =
-              GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose();
-          if (Kc.dense) Kc.W.block(R1.off, R2.off, R1.k, R2.k) += Bk;
-          else
-            for (int i = 0; i < R1.k; i++)
-              for (int j = 0; j < R2.k; j++)
-                if (R1.off + i >= R2.off + j) Kc.t.emplace_back(R1.off + i, R2.off + j, Bk(i, j));
-        }
-      for (int i = 0; i < R1.k; i++)
-        for (int j = 0; j < R1.k; j++) {
-          if (R1.C(i, j) == 0.0) continue;
-          if (Kc.dense) Kc.W(R1.off + i, R1.off + j) += R1.C(i, j);
-          else if (i >= j) Kc.t.emplace_back(R1.off + i, R1.off + j, R1.C(i, j));
-        }
-    }
-    bool ok;
-    if (Kc.dense) {
-      Kc.llt.compute(Kc.W);
-      ok = Kc.llt.info() == Eigen::Success;
-    } else {
-      Kc.Ws.resize(Kc.n, Kc.n);
-      Kc.Ws.setFromTriplets(Kc.t.begin(), Kc.t.end());
-      Kc.ldlt.compute(Kc.Ws);
-      ok = Kc.ldlt.info() == Eigen::Success;
-    }
-    if (!ok) {
-      out.ok = false;
-      return;
-    }
-  }
+  return true;
+}
 
-  // contact rows, all candidates: implicit normals (1) and friction (2)
+/* ----------------------------------------------------------------------
+   2. the chains (runs of consecutive jointed bodies) and their factors
+------------------------------------------------------------------------- */
+
+bool ClusterSolver::factor_chains(const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints)
+{
+  const int nb = static_cast<int>(bodies.size()), nj = static_cast<int>(joints.size());
+  std::vector<int> &joint_after = active_index;    // scratch: joint from body s to s+1
+  joint_after.assign(nb, -1);
+  for (int k = 0; k < nj; k++) {
+    if (joint_after[joints[k].a] >= 0) return false;    // two joints on one + end
+    joint_after[joints[k].a] = k;
+  }
+  body_chain.assign(nb, -1);
+  nchains = 0;
+  for (int s = 0; s < nb; s++) {
+    if (joint_after[s] < 0 || (s > 0 && joint_after[s - 1] >= 0)) continue;    // not the head of a chain
+    if (nchains == static_cast<int>(chains.size())) chains.push_back(new Chain);
+    Chain &K = *chains[nchains];
+    K.rows.clear();
+    K.first_body = s;
+    K.B = joints[joint_after[s]].implicit ? 6 : 3;
+    int e = s;
+    while (joint_after[e] >= 0) {
+      const int k = joint_after[e];
+      if ((joints[k].implicit ? 6 : 3) != K.B) return false;    // one hinge mode per fiber
+      jrows[k].off = K.B * static_cast<int>(K.rows.size());
+      K.rows.push_back(k);
+      e++;
+    }
+    K.nbody = e - s + 1;
+    K.n = K.B * (K.nbody - 1);
+    K.pieces.resize(K.nbody);
+    K.C.resize(K.nbody - 1);
+    for (int i = 0; i < K.nbody; i++) {
+      const ClusterBody &b = bodies[s + i];
+      K.pieces[i].set(b.p, b.l, b.m);
+      body_chain[s + i] = nchains;
+      if (i + 1 < K.nbody) K.C[i] = joints[K.rows[i]].C;
+    }
+    if (!K.factor()) return false;
+    nchains++;
+  }
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   3. contact rows, all candidates: implicit normals and friction
+------------------------------------------------------------------------- */
+
+void ClusterSolver::set_contact_rows(const std::vector<ClusterContact> &contacts)
+{
+  const int nc = static_cast<int>(contacts.size());
+  tangents.resize(nc);
+  for (int c = 0; c < nc; c++) {
+    const Eigen::Vector3d t1 = contacts[c].n.unitOrthogonal();
+    tangents[c].col(0) = t1;
+    tangents[c].col(1) = contacts[c].n.cross(t1);
+  }
   crows.clear();
   crow_normal.assign(nc, -1);
   crow_friction.assign(nc, -1);
@@ -285,7 +279,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       Rows N = R;
       N.k = 1;
       N.off = ncr;
-      N.kind = 2;
+      N.kind = Rows::Normal;
       N.Gb.block<1, 3>(0, 0) = C.n.transpose();
       N.Gb.block<1, 3>(0, 3) = -C.n.transpose() * cross_matrix(C.rb);
       N.Ga.block<1, 3>(0, 0) = -C.n.transpose();
@@ -299,11 +293,11 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     }
     if (C.mu_s > 0.0) {
       // T^T [(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] = 0
-      const Eigen::Matrix<double, 2, 3> Tt = Tb[c].transpose();
+      const Eigen::Matrix<double, 2, 3> Tt = tangents[c].transpose();
       Rows F = R;
       F.k = 2;
       F.off = ncr;
-      F.kind = 1;
+      F.kind = Rows::Friction;
       F.Gb.block<2, 3>(0, 0) = Tt;
       F.Gb.block<2, 3>(0, 3) = -Tt * cross_matrix(C.rb);
       F.Ga.block<2, 3>(0, 0) = -Tt;
@@ -315,39 +309,47 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       ncr += 2;
     }
   }
-  const int nrc = static_cast<int>(crows.size());
-  for (int r = 0; r < nrc; r++) {
+  nrows_contact = ncr;
+  for (int r = 0; r < static_cast<int>(crows.size()); r++) {
     cbody[crows[r].a].emplace_back(r, false);
     if (crows[r].b >= 0) cbody[crows[r].b].emplace_back(r, true);
   }
+}
 
-  // couplings of contact rows to the components of their bodies:
-  // B = J_K M J_r^T (n_K x k), Y = W_K^-1 B
+/* ----------------------------------------------------------------------
+   4. couplings of contact rows to the chains of their bodies:
+   B = J_K M J_r^T (n_K x k), Y = W_K^-1 B
+------------------------------------------------------------------------- */
+
+void ClusterSolver::set_couplings()
+{
+  const int nrc = static_cast<int>(crows.size());
   couplings.clear();
-  comp_couplings.resize(ncomp);
-  for (int K = 0; K < ncomp; K++) comp_couplings[K].clear();
+  chain_couplings.resize(nchains);
+  for (int K = 0; K < nchains; K++) chain_couplings[K].clear();
   crow_couplings.resize(nrc);
   size_t used = 0;
+  Mat6 GM;
   for (int r = 0; r < nrc; r++) {
     crow_couplings[r].clear();
     const Rows &R = crows[r];
     for (int side = 0; side < 2; side++) {
       const int s = side ? R.b : R.a;
-      if (s < 0 || body_comp[s] < 0) continue;
-      const int K = body_comp[s];
+      if (s < 0 || body_chain[s] < 0) continue;
+      const int K = body_chain[s];
       int cp = -1;
       for (const int q : crow_couplings[r])
-        if (couplings[q].comp == K) cp = q;
+        if (couplings[q].chain == K) cp = q;
       if (cp < 0) {
         cp = static_cast<int>(couplings.size());
         couplings.push_back({K, r, used});
-        used += 2 * static_cast<size_t>(comps[K]->n) * R.k;
+        used += 2 * static_cast<size_t>(chains[K]->n) * R.k;
         if (pool.size() < used) pool.resize(2 * used);
-        Eigen::Map<Eigen::MatrixXd>(pool.data() + couplings[cp].pool, comps[K]->n, R.k).setZero();
+        coupling_B(couplings[cp]).setZero();
         crow_couplings[r].push_back(cp);
-        comp_couplings[K].push_back(cp);
+        chain_couplings[K].push_back(cp);
       }
-      Eigen::Map<Eigen::MatrixXd> B(pool.data() + couplings[cp].pool, comps[K]->n, R.k);
+      Eigen::Map<Eigen::MatrixXd> B = coupling_B(couplings[cp]);
       for (const auto &e : jbody[s]) {
         const Rows &Rj = jrows[e.first];
         piece(Rj, e.second, s, GM);
@@ -356,15 +358,23 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     }
   }
   for (const Coupling &cp : couplings) {
-    const int n = comps[cp.comp]->n, k = crows[cp.row].k;
-    const Eigen::Map<const Eigen::MatrixXd> B(pool.data() + cp.pool, n, k);
-    Eigen::Map<Eigen::MatrixXd>(pool.data() + cp.pool + static_cast<size_t>(n) * k, n, k) = comps[cp.comp]->solve(B);
+    Eigen::Map<Eigen::MatrixXd> Y = coupling_Y(cp);
+    Y = coupling_B(cp);
+    for (int c = 0; c < Y.cols(); c++) chains[cp.chain]->solve(Y.col(c).data());
   }
-  // Schur complement over all candidate contact rows (lower triangle):
-  // S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K; dense for moderate
-  // clusters, triplets (and a sparse factorisation per pass) for flocs
+}
+
+/* ----------------------------------------------------------------------
+   5. Schur complement over all candidate contact rows (lower triangle):
+   S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K; dense for moderate
+   clusters, triplets (and a sparse factorisation per pass) for flocs
+------------------------------------------------------------------------- */
+
+void ClusterSolver::build_schur()
+{
+  const int ncr = nrows_contact, nb = static_cast<int>(Mt.size());
   const bool sparse_S = ncr > schur_dense_max;
-  auto &SW = schur_work;
+  auto &SW = *schur;
   SW.t.clear();
   SW.diag.setZero(ncr);
   if (!sparse_S) S.setZero(ncr, ncr);
@@ -377,6 +387,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
         else S(r0 + i, c0 + j) += Bk(i, j);
       }
   };
+  Mat6 GM;
   for (int s = 0; s < nb; s++)
     for (const auto &e1 : cbody[s]) {
       const Rows &R1 = crows[e1.first];
@@ -388,174 +399,193 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
       }
     }
   for (const Rows &R : crows) add_S(R.off, R.off, R.C.topLeftCorner(R.k, R.k));
-  for (int K = 0; K < ncomp; K++) {
-    const int n = comps[K]->n;
-    for (const int q1 : comp_couplings[K])
-      for (const int q2 : comp_couplings[K]) {
+  for (int K = 0; K < nchains; K++)
+    for (const int q1 : chain_couplings[K])
+      for (const int q2 : chain_couplings[K]) {
         const Rows &R1 = crows[couplings[q1].row], &R2 = crows[couplings[q2].row];
         if (R1.off < R2.off) continue;
-        const Eigen::Map<const Eigen::MatrixXd> B1(pool.data() + couplings[q1].pool, n, R1.k);
-        const Eigen::Map<const Eigen::MatrixXd> Y2(pool.data() + couplings[q2].pool + static_cast<size_t>(n) * R2.k, n, R2.k);
-        add_S(R1.off, R2.off, -(B1.transpose() * Y2));
+        add_S(R1.off, R2.off, -(coupling_B(couplings[q1]).transpose() * coupling_Y(couplings[q2])));
       }
-  }
+}
 
-  zK.resize(ncomp);
-  active.resize(nrc);
-  lamc.setZero(ncr);
-  bc.resize(ncr);
-  for (int pass = 0; pass <= 2 * nc; pass++) {
-    out.iterations = pass + 1;
-    // known forces: explicit hinges, kinetic forces of sliding contacts, and
-    // the removal of the normal force of separated implicit contacts
-    g = gY;
-    for (int c = 0; c < nc; c++) {
-      const ClusterContact &C = contacts[c];
-      Eigen::Vector3d fb = Eigen::Vector3d::Zero();
-      if (!stick[c]) fb += slip_force[c];
-      if (C.compliance > 0.0 && !pressed[c]) fb -= C.fn * C.n;
-      if (fb.isZero(0.0)) continue;
-      g.segment<3>(6 * C.a) -= fb;
-      g.segment<3>(6 * C.a + 3) -= C.ra.cross(fb);
-      g.segment<3>(6 * C.b) += fb;
-      g.segment<3>(6 * C.b + 3) += C.rb.cross(fb);
+/* known forces: explicit hinges, kinetic forces of sliding contacts, and
+   the removal of the normal force of separated implicit contacts */
+
+void ClusterSolver::known_forces(const std::vector<ClusterContact> &contacts)
+{
+  g = g_hinge;
+  for (int c = 0; c < static_cast<int>(contacts.size()); c++) {
+    const ClusterContact &C = contacts[c];
+    Eigen::Vector3d fb = Eigen::Vector3d::Zero();
+    if (!stick[c]) fb += slip_force[c];
+    if (C.compliance > 0.0 && !pressed[c]) fb -= C.fn * C.n;
+    if (fb.isZero(0.0)) continue;
+    g.segment<3>(6 * C.a) -= fb;
+    g.segment<3>(6 * C.a + 3) -= C.ra.cross(fb);
+    g.segment<3>(6 * C.b) += fb;
+    g.segment<3>(6 * C.b + 3) += C.rb.cross(fb);
+  }
+}
+
+/* S_AA lam_A = b_A over the active contact rows (regularised friction
+   rows, refined); false if S_AA is not positive definite */
+
+bool ClusterSolver::solve_active(int na)
+{
+  const int ncr = nrows_contact;
+  auto &SW = *schur;
+  b_active.resize(na);
+  reg_active.setZero(na);
+  for (int i = 0; i < ncr; i++)
+    if (active_index[i] >= 0) b_active(active_index[i]) = b_contact(i);
+  for (const Rows &R : crows)
+    if (R.kind == Rows::Friction && active_index[R.off] >= 0)
+      for (int i = 0; i < 2; i++) reg_active(active_index[R.off + i]) = REGULARISE * SW.diag(R.off + i);
+  if (ncr <= schur_dense_max) {
+    S_active.resize(na, na);
+    for (int i = 0; i < ncr; i++) {
+      if (active_index[i] < 0) continue;
+      for (int j = 0; j <= i; j++)
+        if (active_index[j] >= 0) S_active(active_index[i], active_index[j]) = S(i, j);
     }
-    mobility_times(g, Vk);
-    Vk += V0;
-    auto row_times = [&](const Rows &R, const Eigen::VectorXd &v) {
-      Small r = R.Ga.topRows(R.k) * v.segment<6>(6 * R.a);
-      if (R.b >= 0) r += R.Gb.topRows(R.k) * v.segment<6>(6 * R.b);
-      return r;
-    };
-    // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk)
-    for (int K = 0; K < ncomp; K++) {
-      Eigen::VectorXd b(comps[K]->n);
-      for (const int k : comps[K]->rows) b.segment(jrows[k].off, jrows[k].k) = jrows[k].rhs.head(jrows[k].k) - row_times(jrows[k], Vk);
-      zK[K] = comps[K]->solve(b);
-    }
-    // contacts: b_c = rhs_c - J_c Vk - sum_K B_K^T z_K, then S_AA lam_A = b_A
-    int na = 0;
-    for (int r = 0; r < nrc; r++) {
-      const Rows &R = crows[r];
-      active[r] = R.kind == 2 ? pressed[R.src] : stick[R.src];
-      Small b = R.rhs.head(R.k) - row_times(R, Vk);
-      for (const int q : crow_couplings[r]) {
-        const Coupling &cp = couplings[q];
-        b -= Eigen::Map<const Eigen::MatrixXd>(pool.data() + cp.pool, comps[cp.comp]->n, R.k).transpose() * zK[cp.comp];
-      }
-      bc.segment(R.off, R.k) = b;
-      if (active[r]) na += R.k;
-    }
-    lamc.setZero();
-    if (na > 0) {
-      bA.resize(na);
-      regA.setZero(na);
-      active_index.assign(ncr, -1);
-      int o = 0;
-      for (int r = 0; r < nrc; r++)
-        if (active[r])
-          for (int i = 0; i < crows[r].k; i++) active_index[crows[r].off + i] = o++;
-      for (int i = 0; i < ncr; i++)
-        if (active_index[i] >= 0) bA(active_index[i]) = bc(i);
-      for (int r = 0; r < nrc; r++)
-        if (active[r] && crows[r].kind == 1)
-          for (int i = 0; i < 2; i++) regA(active_index[crows[r].off + i]) = REGULARISE * SW.diag(crows[r].off + i);
-      bool ok;
-      if (!sparse_S) {
-        SA.resize(na, na);
-        for (int i = 0; i < ncr; i++) {
-          if (active_index[i] < 0) continue;
-          for (int j = 0; j <= i; j++)
-            if (active_index[j] >= 0) SA(active_index[i], active_index[j]) = S(i, j);
-        }
-        SA.diagonal() += regA;
-        const Eigen::LLT<Eigen::MatrixXd> llt(SA);
-        ok = llt.info() == Eigen::Success;
-        if (ok) refined_solve(llt, SA, regA, bA, lamA);
-      } else {
-        SW.ta.clear();
-        for (const auto &t : SW.t)
-          if (active_index[t.row()] >= 0 && active_index[t.col()] >= 0)
-            SW.ta.emplace_back(active_index[t.row()], active_index[t.col()], t.value());
-        for (int a = 0; a < na; a++)
-          if (regA(a) != 0.0) SW.ta.emplace_back(a, a, regA(a));
-        SW.SA.resize(na, na);
-        SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
-        SW.ldlt.compute(SW.SA);
-        ok = SW.ldlt.info() == Eigen::Success;
-        if (ok) refined_solve(SW.ldlt, SW.SA, regA, bA, lamA);
-      }
-      if (!ok) {
-        out.ok = false;
-        V = Vk;
-        break;
-      }
-      for (int i = 0; i < ncr; i++)
-        if (active_index[i] >= 0) lamc(i) = lamA(active_index[i]);
-    }
-    // joints: lam_K = z_K - sum Y_K lam_r over the active contact rows
-    for (int K = 0; K < ncomp; K++)
-      for (const int q : comp_couplings[K]) {
-        const Coupling &cp = couplings[q];
-        const Rows &R = crows[cp.row];
-        if (!active[cp.row]) continue;
-        const int n = comps[K]->n;
-        zK[K] -= Eigen::Map<const Eigen::MatrixXd>(pool.data() + cp.pool + static_cast<size_t>(n) * R.k, n, R.k) *
-            lamc.segment(R.off, R.k);
-      }
-    // generalised constraint forces and the velocities
-    Eigen::VectorXd gl = Eigen::VectorXd::Zero(nv);
-    auto add_force = [&](const Rows &R, const Small &l) {
-      gl.segment<6>(6 * R.a) += R.Ga.topRows(R.k).transpose() * l;
-      if (R.b >= 0) gl.segment<6>(6 * R.b) += R.Gb.topRows(R.k).transpose() * l;
-    };
-    for (const Rows &R : jrows) add_force(R, zK[body_comp[R.a]].segment(R.off, R.k));
+    S_active.diagonal() += reg_active;
+    SW.llt.compute(S_active);
+    if (SW.llt.info() != Eigen::Success) return false;
+    refined_solve(SW.llt, S_active, reg_active, b_active, lambda_active, work);
+    return true;
+  }
+  SW.ta.clear();
+  for (const auto &t : SW.t)
+    if (active_index[t.row()] >= 0 && active_index[t.col()] >= 0)
+      SW.ta.emplace_back(active_index[t.row()], active_index[t.col()], t.value());
+  for (int a = 0; a < na; a++)
+    if (reg_active(a) != 0.0) SW.ta.emplace_back(a, a, reg_active(a));
+  SW.SA.resize(na, na);
+  SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
+  SW.ldlt.compute(SW.SA);
+  if (SW.ldlt.info() != Eigen::Success) return false;
+  refined_solve(SW.ldlt, SW.SA, reg_active, b_active, lambda_active, work);
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   6. one active-set pass: solve with the current stick/pressed sets, then
+   release implicit normals that would pull apart and sticking contacts
+   outside the Coulomb disc (never back within a step)
+------------------------------------------------------------------------- */
+
+bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed)
+{
+  const int nc = static_cast<int>(contacts.size()), nrc = static_cast<int>(crows.size()), ncr = nrows_contact;
+  const int nv = static_cast<int>(V0.size());
+  known_forces(contacts);
+  mobility_times(g, Vk);
+  Vk += V0;
+  auto row_times = [&](const Rows &R, const Eigen::VectorXd &v) {
+    Small r = R.Ga.topRows(R.k) * v.segment<6>(6 * R.a);
+    if (R.b >= 0) r += R.Gb.topRows(R.k) * v.segment<6>(6 * R.b);
+    return r;
+  };
+  // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk)
+  z_chain.resize(nchains);
+  for (int K = 0; K < nchains; K++) {
+    Eigen::VectorXd &z = z_chain[K];
+    z.resize(chains[K]->n);
+    for (const int k : chains[K]->rows) z.segment(jrows[k].off, jrows[k].k) = jrows[k].rhs.head(jrows[k].k) - row_times(jrows[k], Vk);
+    chains[K]->solve(z.data());
+  }
+  // contacts: b_c = rhs_c - J_c Vk - sum_K B_K^T z_K, then S_AA lam_A = b_A
+  int na = 0;
+  for (int r = 0; r < nrc; r++) {
+    const Rows &R = crows[r];
+    active[r] = R.kind == Rows::Normal ? pressed[R.src] : stick[R.src];
+    Small b = R.rhs.head(R.k) - row_times(R, Vk);
+    for (const int q : crow_couplings[r]) b -= coupling_B(couplings[q]).transpose() * z_chain[couplings[q].chain];
+    b_contact.segment(R.off, R.k) = b;
+    if (active[r]) na += R.k;
+  }
+  lambda_contact.setZero(ncr);
+  if (na > 0) {
+    active_index.assign(ncr, -1);
+    int o = 0;
     for (int r = 0; r < nrc; r++)
-      if (active[r]) add_force(crows[r], lamc.segment(crows[r].off, crows[r].k));
-    g += gl;
-    mobility_times(gl, V);
-    V += Vk;
-    double res = 0.0;
-    for (const Rows &R : jrows) {
-      const Small l = zK[body_comp[R.a]].segment(R.off, R.k);
-      res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
+      if (active[r])
+        for (int i = 0; i < crows[r].k; i++) active_index[crows[r].off + i] = o++;
+    if (!solve_active(na)) {
+      out.ok = false;
+      V = Vk;
+      return false;
     }
-    for (int r = 0; r < nrc; r++) {
-      if (!active[r]) continue;
-      const Rows &R = crows[r];
-      const Small l = lamc.segment(R.off, R.k);
-      res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
-    }
-    out.residual = res;
-
-    // active set: implicit normals that would pull separate; sticking
-    // contacts outside the Coulomb disc start to slide (never back in a step)
-    bool changed = false;
-    for (int c = 0; c < nc; c++)
-      if (crow_normal[c] >= 0 && pressed[c]) {
-        dfn[c] = lamc(crows[crow_normal[c]].off);
-        if (contacts[c].fn + dfn[c] < 0.0) {
-          pressed[c] = 0;
-          changed = true;
-        }
-      }
-    for (int c = 0; c < nc; c++) {
-      if (crow_friction[c] < 0 || !stick[c]) continue;
-      const ClusterContact &C = contacts[c];
-      const Eigen::Vector3d f = Tb[c] * lamc.segment<2>(crows[crow_friction[c]].off);
-      out.contacts[c].f = f;
-      const double fnow = C.compliance > 0.0 ? (pressed[c] ? C.fn + dfn[c] : 0.0) : C.fn;
-      if (f.norm() > C.mu_s * fnow) {
-        stick[c] = 0;
-        changed = true;
-        // kinetic force: along the stick force (which opposed the sliding it
-        // prevented), at the kinetic bound; mu_k = 0 (the paper) drops it
-        slip_force[c] = C.mu_k * std::max(fnow, 0.0) * f.normalized();
-      }
-    }
-    if (!changed) break;
+    for (int i = 0; i < ncr; i++)
+      if (active_index[i] >= 0) lambda_contact(i) = lambda_active(active_index[i]);
   }
-  // constraint forces on the bodies: J^T lambda plus the known forces
+  // joints: lam_K = z_K - sum Y_K lam_r over the active contact rows
+  for (int K = 0; K < nchains; K++)
+    for (const int q : chain_couplings[K]) {
+      const Coupling &cp = couplings[q];
+      if (!active[cp.row]) continue;
+      const Rows &R = crows[cp.row];
+      z_chain[K].noalias() -= coupling_Y(cp) * lambda_contact.segment(R.off, R.k);
+    }
+  // generalised constraint forces and the velocities
+  gl.setZero(nv);
+  auto add_force = [&](const Rows &R, const Small &l) {
+    gl.segment<6>(6 * R.a) += R.Ga.topRows(R.k).transpose() * l;
+    if (R.b >= 0) gl.segment<6>(6 * R.b) += R.Gb.topRows(R.k).transpose() * l;
+  };
+  for (const Rows &R : jrows) add_force(R, z_chain[body_chain[R.a]].segment(R.off, R.k));
+  for (int r = 0; r < nrc; r++)
+    if (active[r]) add_force(crows[r], lambda_contact.segment(crows[r].off, crows[r].k));
+  g += gl;
+  mobility_times(gl, V);
+  V += Vk;
+  double res = 0.0;
+  for (const Rows &R : jrows) {
+    const Small l = z_chain[body_chain[R.a]].segment(R.off, R.k);
+    res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
+  }
+  for (int r = 0; r < nrc; r++) {
+    if (!active[r]) continue;
+    const Rows &R = crows[r];
+    const Small l = lambda_contact.segment(R.off, R.k);
+    res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
+  }
+  out.residual = res;
+
+  changed = false;
+  for (int c = 0; c < nc; c++)
+    if (crow_normal[c] >= 0 && pressed[c]) {
+      dfn[c] = lambda_contact(crows[crow_normal[c]].off);
+      if (contacts[c].fn + dfn[c] < 0.0) {
+        pressed[c] = 0;
+        changed = true;
+      }
+    }
+  for (int c = 0; c < nc; c++) {
+    if (crow_friction[c] < 0 || !stick[c]) continue;
+    const ClusterContact &C = contacts[c];
+    const Eigen::Vector3d f = tangents[c] * lambda_contact.segment<2>(crows[crow_friction[c]].off);
+    out.contacts[c].f = f;
+    const double fnow = C.compliance > 0.0 ? (pressed[c] ? C.fn + dfn[c] : 0.0) : C.fn;
+    if (f.norm() > C.mu_s * fnow) {
+      stick[c] = 0;
+      changed = true;
+      // kinetic force: along the stick force (which opposed the sliding it
+      // prevented), at the kinetic bound; mu_k = 0 (the paper) drops it
+      slip_force[c] = C.mu_k * std::max(fnow, 0.0) * f.normalized();
+    }
+  }
+  return true;
+}
+
+/* ----------------------------------------------------------------------
+   7. constraint forces on the bodies (J^T lambda plus the known forces) and
+   the state of every contact
+------------------------------------------------------------------------- */
+
+void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
+{
+  const int nb = static_cast<int>(Mt.size()), nc = static_cast<int>(contacts.size());
   out.Fc.resize(nb);
   out.Tc.resize(nb);
   for (int s = 0; s < nb; s++) {
@@ -574,6 +604,41 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     st.hdot = C.n.dot(u);
     st.slip = u - st.hdot * C.n;
   }
+}
+
+void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
+                          const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
+                          ClusterResult &out)
+{
+  const int nc = static_cast<int>(contacts.size());
+  out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
+  out.ok = true;
+  out.residual = 0.0;
+  out.iterations = 0;
+  if (!set_bodies(flow, bodies, joints) || !factor_chains(bodies, joints)) {
+    out.ok = false;
+    return;
+  }
+  stick.resize(nc);
+  pressed.resize(nc);
+  for (int c = 0; c < nc; c++) {
+    stick[c] = contacts[c].mu_s > 0.0;    // mu_s = 0: no friction row at all
+    pressed[c] = contacts[c].compliance > 0.0;
+  }
+  slip_force.assign(nc, Eigen::Vector3d::Zero());    // known kinetic forces on b
+  dfn.assign(nc, 0.0);
+  set_contact_rows(contacts);
+  set_couplings();
+  build_schur();
+  active.resize(crows.size());
+  b_contact.resize(nrows_contact);
+  for (int pass = 0; pass <= 2 * nc; pass++) {
+    out.iterations = pass + 1;
+    bool changed = false;
+    if (!active_set_pass(contacts, out, changed)) break;
+    if (!changed) break;
+  }
+  finish(contacts, out);
 }
 
 void solve_cluster(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,

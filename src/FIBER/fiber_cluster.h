@@ -6,13 +6,13 @@
 // are joint closure, the linearly implicit hinge law, and zero tangential
 // relative velocity at the contact points. Contacts whose force leaves the
 // Coulomb disc |f| <= mu_s F_N slide with the kinetic force mu_k F_N against
-// the sliding. W = J M J^T is sparse SPD: one sparse LDL^T per active-set
-// pass. LAMMPS-free: the caller gives bodies in any periodic frame and the
-// image velocities (Gamma times the lattice shift) that make rows across a
-// sheared boundary consistent.
+// the sliding. LAMMPS-free: the caller gives bodies in any periodic frame and
+// the image velocities (Gamma times the lattice shift) that make rows across
+// a sheared boundary consistent.
 #ifndef FIBER_CLUSTER_H
 #define FIBER_CLUSTER_H
 
+#include "fiber_block_tridiagonal.h"
 #include "fiber_flow.h"
 #include "fiber_resistance.h"
 
@@ -29,7 +29,7 @@ struct ClusterBody {              // one segment, in the cluster's frame
   Eigen::Vector3d F, T;           // known forces and torques (normal contact forces included)
 };
 
-struct ClusterJoint {             // + end of body a meets - end of body b
+struct ClusterJoint {             // + end of body a meets - end of body b = a + 1
   int a, b;
   // velocity to add to b's: b is stored at x_b, its joint partner is its
   // image at x_b + S (S a lattice vector), moving at Gamma S more
@@ -74,71 +74,86 @@ struct ClusterResult {
   std::vector<ContactState> contacts;
   int iterations = 0;                     // active-set passes (factorisations)
   double residual = 0.0;                  // largest violation of the solved rows
-  bool ok = true;                         // false: W was not positive definite
+  bool ok = true;                         // false: W was not positive definite (or joints not chains)
 };
 
 // The solver keeps its workspace between calls (little allocation once
-// grown). The joint rows split into components (fibers: bodies linked by
-// joints), each factorised once per call (dense Cholesky up to COMP_DENSE_MAX
-// rows, else sparse LDL^T). The contact rows (implicit normals, friction) are
-// solved on the Schur complement S = W_cc - W_cj W_jj^-1 W_jc, built once for
-// all candidate rows; each active-set pass then factorises only the rows of S
-// that are active (dense up to SCHUR_DENSE_MAX rows, else sparse) and back-
-// substitutes the joints. Friction rows carry a relative regularisation of
-// 1e-10 of their diagonal, removed again by two steps of iterative
-// refinement: sticking contacts in excess of the degrees of freedom (several
-// contacts between two stiff fibers) share the force instead of making S
-// singular.
+// grown). The joints form chains over consecutive bodies (fibers, joint k
+// between bodies k and k+1 of the chain); each chain's joint rows are
+// factorised once per call with the block-tridiagonal kernel of the chain
+// solve. The contact rows (implicit normals, friction) are solved on the
+// Schur complement S = W_cc - W_cj W_jj^-1 W_jc, built once for all
+// candidate rows; each active-set pass then factorises only the rows of S
+// that are active (dense up to schur_dense_max rows, else sparse LDL^T) and
+// back-substitutes the joints. Friction rows carry a relative
+// regularisation of 1e-10 of their diagonal, removed again by two steps of
+// iterative refinement: sticking contacts in excess of the degrees of
+// freedom (several contacts between two stiff fibers) share the force
+// instead of making S singular.
 class ClusterSolver {
  public:
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out);
-  static constexpr int COMP_DENSE_MAX = 96;
   static constexpr int SCHUR_DENSE_MAX = 400;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
 
- private:
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  struct Rows {                    // k constraint rows on bodies a and b (b < 0: on a only)
-    int a, b, k, off, src, kind;   // kind: 0 joint, 1 friction, 2 normal; off: in its system
-    Mat6 Ga, Gb, C;                // first k rows (C: k x k compliance)
-    Vec6 rhs;
-  };
-  struct Component;                // the joint rows of one fiber and their factorisation
-  struct SchurWork;                // sparse Schur complement of large clusters
-  SchurWork *schur;
-  SchurWork &schur_work;
-  struct Coupling {                // contact rows r on component K: B = J_K M J_r^T, Y = W_K^-1 B
-    int comp, row;
-    size_t pool;                   // B at pool, Y at pool + n_K k
-  };
-  std::vector<Rows> jrows, crows;
-  std::vector<Component *> comps;
-  std::vector<int> body_comp, comp_parent, crow_normal, crow_friction, active_index;
-  std::vector<std::vector<std::pair<int, bool>>> jbody, cbody;    // rows touching a body (true: Gb)
-  std::vector<std::vector<int>> comp_couplings, crow_couplings;
-  std::vector<Coupling> couplings;
-  std::vector<double> pool;
-  std::vector<Eigen::Matrix3d> Mt, Mr;
-  std::vector<Eigen::Matrix<double, 3, 2>> Tb;
-  std::vector<char> stick, pressed, active;
-  std::vector<Eigen::Vector3d> slip_force;
-  std::vector<double> dfn;
-  Eigen::MatrixXd S, SA;
-  Eigen::VectorXd V0, V, Vk, g, gY, bc, lamc, lamA, bA, regA;
-  std::vector<Eigen::VectorXd> zK;
-  void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
-  void piece(const Rows &R, bool side_b, int s, Eigen::Matrix<double, 6, 6> &GM) const;
-  int find(int c);
-
- public:
   ClusterSolver();
   ~ClusterSolver();
   ClusterSolver(const ClusterSolver &) = delete;
   ClusterSolver &operator=(const ClusterSolver &) = delete;
+
+ private:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  struct Rows {                    // k constraint rows on bodies a and b (b < 0: on a only)
+    int a, b, k, off, src;         // off: first row in its system (component or contact rows)
+    enum Kind { Joint, Friction, Normal } kind;
+    Mat6 Ga, Gb, C;                // first k rows (C: k x k compliance)
+    Eigen::Matrix<double, 6, 1> rhs;
+  };
+  struct Chain;                    // the joint rows of one fiber and their factor
+  struct SchurWork;                // sparse Schur complement of large clusters
+  struct Coupling {                // contact rows r on chain K: B = J_K M J_r^T, Y = W_K^-1 B
+    int chain, row;
+    size_t pool;                   // B at pool, Y at pool + n_K k
+  };
+
+  // per call, in the order of solve()
+  bool set_bodies(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints);
+  bool factor_chains(const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints);
+  void set_contact_rows(const std::vector<ClusterContact> &contacts);
+  void set_couplings();
+  void build_schur();
+  bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
+  void finish(const std::vector<ClusterContact> &contacts, ClusterResult &out);
+
+  // helpers
+  void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
+  void piece(const Rows &R, bool side_b, int s, Mat6 &GM) const;
+  void known_forces(const std::vector<ClusterContact> &contacts);
+  bool solve_active(int na);
+  Eigen::Map<Eigen::MatrixXd> coupling_B(const Coupling &cp);
+  Eigen::Map<Eigen::MatrixXd> coupling_Y(const Coupling &cp);
+
+  SchurWork *schur;
+  std::vector<Rows> jrows, crows;
+  std::vector<Chain *> chains;
+  int nchains = 0;
+  std::vector<int> body_chain, crow_normal, crow_friction, active_index;
+  std::vector<std::vector<std::pair<int, bool>>> jbody, cbody;    // rows touching a body (true: Gb)
+  std::vector<std::vector<int>> chain_couplings, crow_couplings;
+  std::vector<Coupling> couplings;
+  std::vector<double> pool;
+  std::vector<Eigen::Matrix3d> Mt, Mr;
+  std::vector<Eigen::Matrix<double, 3, 2>> tangents;
+  std::vector<char> stick, pressed, active;
+  std::vector<Eigen::Vector3d> slip_force;
+  std::vector<double> dfn;
+  int nrows_contact = 0;           // rows of the contact system (all candidates)
+  Eigen::MatrixXd S, S_active;
+  Eigen::VectorXd V0, V, Vk, g, g_hinge, gl, b_contact, lambda_contact, lambda_active, b_active, reg_active, work;
+  std::vector<Eigen::VectorXd> z_chain;
 };
 
 // one-call form (tests)

@@ -11,36 +11,35 @@
 #include "error.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_velocity.h"
+#include "fiber_solve_exchange.h"
 #include "fix_fiber_joint.h"
-#include "force.h"
-#include "pair_fiber_friction.h"
-#include "pair_fiber_friction_clusters.h"
 #include "fmt/format.h"
+#include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "pair_fiber_friction.h"
 #include "update.h"
 
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 using FiberNumerics::AmbientFlow;
-using FiberNumerics::SegmentMobility;
+using FiberNumerics::VelocitySolve;
 
 namespace {
-enum { RE_FACTOR = 0, RE_FIXED = 1 };
 constexpr int NHIST = 9;
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), eta0(-1.0), scheme(AB2), scheme_given(false), re_mode(RE_FACTOR), re_value(0.7),
-    history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0), max_stamp(-1), cache_radius(-1.0), cache_halflen(-1.0),
-    joint(nullptr), friction(nullptr), deform(nullptr), start(nullptr), nmax_start(0)
+    Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
+    pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
+    max_stamp(-1), start(nullptr), nmax_start(0)
 {
+  double eta0 = -1.0;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>]";
   int iarg = 3;
@@ -64,12 +63,12 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
                                       "euler (1st order), ab2 (2nd order), heun (2nd order, two "
                                       "solves per step)", val));
     } else if (key == "re_factor" || key == "re") {
-      re_mode = key == "re" ? RE_FIXED : RE_FACTOR;
-      re_value = utils::numeric(FLERR, val, false, lmp);
-      if (re_mode == RE_FACTOR && !(re_value > 0.0))
+      solve.mobility.fixed_re = key == "re";
+      solve.mobility.re = utils::numeric(FLERR, val, false, lmp);
+      if (!solve.mobility.fixed_re && !(solve.mobility.re > 0.0))
         error->all(FLERR, fmt::format("Fix fiber/inertialess re_factor = {} is not allowed; "
                                       "it must be > 0 (default 0.7)", val));
-      if (re_mode == RE_FIXED && !(re_value >= 1.0))
+      if (solve.mobility.fixed_re && !(solve.mobility.re >= 1.0))
         error->all(FLERR, fmt::format("Fix fiber/inertialess re = {} is not allowed; the "
                                       "spheroid aspect ratio must be >= 1", val));
     } else {
@@ -78,10 +77,14 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     iarg += 2;
   }
   if (eta0 < 0.0) error->all(FLERR, "Fix fiber/inertialess needs the keyword eta0" + usage);
+  solve.mobility.eta0 = eta0;
+  exchange = new FiberSolveExchange(lmp, this);
 
   time_integrate = 1;
+  comm_forward = FiberSolveExchange::COMM_FORWARD;
+  comm_reverse = FiberSolveExchange::COMM_REVERSE;
   vector_flag = 1;
-  size_vector = 12;
+  size_vector = NOUTPUT;
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
@@ -102,12 +105,13 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
 
 FixFiberInertialess::~FixFiberInertialess()
 {
-  if (scheme == AB2) {
+  if (history) {    // allocated for ab2 (the default until init may choose heun)
     atom->delete_callback(id, Atom::GROW);
     atom->delete_callback(id, Atom::RESTART);
     memory->destroy(history);
   }
   memory->destroy(start);
+  delete exchange;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -131,42 +135,23 @@ void FixFiberInertialess::init()
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
 
-  deform = nullptr;
-  for (int j = 0; j < modify->nfix; j++)
-    if (strncmp(modify->fix[j]->style, "deform", 6) == 0) deform = modify->fix[j];
-
+  const int idef = modify->find_fix_by_style("^deform");
+  deform = idef >= 0 ? modify->fix[idef] : nullptr;
   joint = nullptr;
   for (int j = 0; j < modify->nfix; j++)
     if (strcmp(modify->fix[j]->style, "fiber/joint") == 0) {
       if (joint) error->all(FLERR, "Only one fix fiber/joint is allowed");
       joint = static_cast<FixFiberJoint *>(modify->fix[j]);
     }
-
-  // static friction: rows of this solve when pair fiber/friction has mu_s > 0
-  // or implicit normal forces (the pair's init_style, which decides, runs
-  // before the fixes' init)
-  friction = nullptr;
-  bool implicit_contacts = false;
-  if (auto *pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0))) {
-    friction = pair->friction();
-    implicit_contacts = pair->normal_is_implicit();
-  }
-
-  // default scheme: ab2, but heun when linearly implicit terms (hinges of fix
-  // fiber/joint, contact normal forces) are in the solve: AB2 does not damp
-  // their stiff modes; an explicit ab2 is refused there
-  const bool implicit_terms = (joint && joint->hinges_implicit()) || implicit_contacts;
-  if (implicit_terms && !scheme_given && scheme == AB2) {
-    scheme = HEUN;
-    history_valid = 0;
-    if (comm->me == 0)
-      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme heun, the default with {}\n", id,
-                     implicit_contacts ? "pair fiber/friction normal implicit" : "the implicit hinges of fix fiber/joint");
-  }
-  if (implicit_contacts && scheme == AB2)
-    error->all(FLERR, "Fix fiber/inertialess scheme ab2 cannot be used with pair fiber/friction normal implicit: "
-                      "AB2 does not damp the stiff implicit contact modes (use scheme heun or euler, or normal "
-                      "explicit with a time step below the contact limit)");
+  // contact rows of the solve, when pair fiber/friction records them (mu_s >
+  // 0 or implicit normal forces; its init_style, which decides, runs before
+  // the fixes' init)
+  pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0));
+  exchange->connect(joint, pair);
+  choose_scheme();
+  solve.hinges = joint && joint->hinges_implicit() ? FiberNumerics::HingeMode::Implicit
+                                                   : FiberNumerics::HingeMode::Explicit;
+  solve.mobility.forget();
 
   // Fixes run their setup in the order they were defined: a force fix defined
   // after this one adds its setup force only after our setup solve. The first
@@ -184,6 +169,35 @@ void FixFiberInertialess::init()
     }
 }
 
+/* ----------------------------------------------------------------------
+   default scheme: ab2, but heun when linearly implicit rows (hinges of fix
+   fiber/joint, contact normal forces of pair fiber/friction) are in the
+   solve; AB2 does not damp their stiff modes (MODEL.md 7.2, 7.4), so an
+   explicit ab2 is refused there. The one place of this rule.
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::choose_scheme()
+{
+  const bool implicit_hinges = joint && joint->hinges_implicit();
+  const bool implicit_normals = pair && pair->normal_is_implicit();
+  if ((implicit_hinges || implicit_normals) && !scheme_given && scheme == AB2) {
+    scheme = HEUN;
+    history_valid = 0;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix {} (fiber/inertialess): scheme heun, the default with {}\n", id,
+                     implicit_normals ? "pair fiber/friction normal implicit" : "the implicit hinges of fix fiber/joint");
+  }
+  if (scheme != AB2) return;
+  if (implicit_hinges)
+    error->all(FLERR, "Fix fiber/joint hinges implicit needs fix fiber/inertialess scheme heun or euler: AB2 "
+                      "does not damp the stiff implicit hinge modes (use scheme heun or euler, or hinges "
+                      "explicit with a time step below the hinge limit)");
+  if (implicit_normals)
+    error->all(FLERR, "Fix fiber/inertialess scheme ab2 cannot be used with pair fiber/friction normal implicit: "
+                      "AB2 does not damp the stiff implicit contact modes (use scheme heun or euler, or normal "
+                      "explicit with a time step below the contact limit)");
+}
+
 /* every segment must map to a prolate spheroid (r_e >= 1) */
 
 void FixFiberInertialess::check_segments()
@@ -192,7 +206,7 @@ void FixFiberInertialess::check_segments()
   const int *mask = atom->mask;
   int bad = -1;
   for (int i = 0; i < atom->nlocal && bad < 0; i++)
-    if ((mask[i] & groupbit) && !(aspect_ratio_of(radius[i], halflen[i]) >= 1.0)) bad = i;
+    if ((mask[i] & groupbit) && !(solve.mobility.aspect_ratio(radius[i], halflen[i]) >= 1.0)) bad = i;
   int anybad = bad >= 0, any;
   MPI_Allreduce(&anybad, &any, 1, MPI_INT, MPI_MAX, world);
   if (bad >= 0)
@@ -200,13 +214,8 @@ void FixFiberInertialess::check_segments()
                                   "gives spheroid aspect ratio r_e = {} < 1; segments must be "
                                   "prolate (raise half-length/radius or set re)",
                                   atom->tag[bad], radius[bad], halflen[bad],
-                                  aspect_ratio_of(radius[bad], halflen[bad])));
+                                  solve.mobility.aspect_ratio(radius[bad], halflen[bad])));
   if (any) MPI_Barrier(world);    // the rank with the bad atom aborts
-}
-
-double FixFiberInertialess::aspect_ratio_of(double radius, double halflen) const
-{
-  return re_mode == RE_FIXED ? re_value : re_value * halflen / radius;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -218,38 +227,19 @@ AmbientFlow FixFiberInertialess::current_flow() const
   return FiberNumerics::ambient_flow(h, domain->h_rate, domain->h_ratelo, domain->boxlo);
 }
 
-/* ---------------------------------------------------------------------- */
-
-const SegmentMobility &FixFiberInertialess::mobility(double radius, double halflen)
-{
-  if (radius != cache_radius || halflen != cache_halflen) {
-    cache_mob = FiberNumerics::segment_mobility(halflen, aspect_ratio_of(radius, halflen), eta0);
-    cache_radius = radius;
-    cache_halflen = halflen;
-  }
-  return cache_mob;
-}
-
 /* ----------------------------------------------------------------------
    velocities from the force/torque balance of every segment (MODEL.md 2.4)
-   with the forces and torques other styles have put in f and torque
+   with the forces and torques other styles have put in f and torque and the
+   constraint forces of the velocity solve (joints, hinges, friction;
+   fiber_solve_exchange.h); project: close the joints first (7.3b)
 ------------------------------------------------------------------------- */
 
-void FixFiberInertialess::solve_velocities(bool shift_history)
+void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool project, bool shift_history)
 {
   const AmbientFlow flow = current_flow();
-  // joint and hinge forces of multi-segment fibers (MODEL.md 2.5, 7.2); fibers
-  // in friction clusters get theirs from the cluster solve (7.5, 7.9 step 4)
-  const double t0 = MPI_Wtime();
-  if (friction) friction->prepare();
-  const double t1 = MPI_Wtime();
-  if (joint) joint->constrain(flow, this, shift_history, friction ? &friction->clustered_fibers() : nullptr);
-  const double t2 = MPI_Wtime();
-  if (friction) friction->solve(flow, this, joint);
-  times[0] += t2 - t1;
-  times[1] += (t1 - t0) + (MPI_Wtime() - t2);
-  double **fc = joint ? joint->fcon : nullptr, **tc = joint ? joint->tcon : nullptr;
-  double **cf = friction ? friction->cforce : nullptr;
+  solve.dt = dtv;
+  exchange->run(solve, flow, stage, project);
+  double **res = exchange->result;
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
   double **quat = AtomVecFiberSeg::quat_of(atom);
@@ -262,17 +252,17 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
 
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
-    const Eigen::Map<const Eigen::Vector3d> xi(x[i]);
-    Eigen::Vector3d Fi(f[i][0], f[i][1], f[i][2]), Ti(torque[i][0], torque[i][1], torque[i][2]);
-    if (cf && friction->in_cluster(i)) {
-      Fi += Eigen::Map<const Eigen::Vector3d>(cf[i]);
-      Ti += Eigen::Map<const Eigen::Vector3d>(cf[i] + 3);
-    } else if (fc) {
-      Fi += Eigen::Map<const Eigen::Vector3d>(fc[i]);
-      Ti += Eigen::Map<const Eigen::Vector3d>(tc[i]);
+    const double *r = res[i];
+    if (project) {
+      x[i][0] += r[6];
+      x[i][1] += r[7];
+      x[i][2] += r[8];
     }
+    const Eigen::Map<const Eigen::Vector3d> xi(x[i]);
+    const Eigen::Vector3d Fi(f[i][0] + r[0], f[i][1] + r[1], f[i][2] + r[2]);
+    const Eigen::Vector3d Ti(torque[i][0] + r[3], torque[i][1] + r[4], torque[i][2] + r[5]);
     const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
-    FiberNumerics::segment_velocity(flow, mobility(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
+    FiberNumerics::segment_velocity(flow, solve.mobility.of(radius[i], halflen[i]), xi, p, Fi, Ti, vi, wi);
     const Eigen::Vector3d Ux = flow.velocity(xi), u = vi - Ux;
     if (shift_history && ab2) {
       double *h = history[i];
@@ -297,6 +287,7 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
     vmax2 = std::max(vmax2, u.squaredNorm());
     wmax2 = std::max(wmax2, wi.squaredNorm());
   }
+  if (project) exchange->project_ghosts();
   local_max[0] = std::sqrt(vmax2);
   local_max[1] = std::sqrt(wmax2);
   max_stamp = -1;    // new maxima: reduce again when output asks
@@ -307,12 +298,16 @@ void FixFiberInertialess::solve_velocities(bool shift_history)
 void FixFiberInertialess::setup(int /*vflag*/)
 {
   dtv = update->dt;
-  if (joint) joint->setup_run(this);
+  if (joint) {
+    const AmbientFlow flow = current_flow();
+    joint->setup_run(solve.mobility.eta0, std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum()), groupbit, id);
+  }
   // The velocities of the configuration at the start of the run. The AB2
   // history stays what the last step of the previous run (or the restart
   // file) left, so "run N; run N" equals "run 2N".
-  solve_velocities(false);
+  solve_velocities(VelocitySolve::Stage::Full, false, false);
   times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
+  exchange->wall[0] = exchange->wall[1] = 0.0;
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
 }
@@ -341,7 +336,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   const int nlocal = atom->nlocal;
 
   if (resolve_first) {
-    solve_velocities(false);
+    solve_velocities(VelocitySolve::Stage::Full, false, false);
     resolve_first = 0;
   }
   if (scheme == HEUN) {
@@ -427,7 +422,9 @@ void FixFiberInertialess::heun_step()
   }
   advance_box();
   comm->forward_comm();    // ghosts at the predicted state for the joint solve
-  solve_velocities(false);
+  // the predictor's solve: fibers solved alone refine the factorisation of
+  // the last full solve (ChainSolver::refine, second order)
+  solve_velocities(VelocitySolve::Stage::Predictor, false, false);
   // corrector from the start of the step
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -452,7 +449,7 @@ void FixFiberInertialess::advance_box()
 void FixFiberInertialess::final_integrate()
 {
   const double t0 = MPI_Wtime();
-  solve_velocities(true);
+  solve_velocities(VelocitySolve::Stage::Full, true, true);
   t_fix += MPI_Wtime() - t0;
 }
 
@@ -460,11 +457,13 @@ void FixFiberInertialess::final_integrate()
 
 void FixFiberInertialess::post_run()
 {
+  times[0] = exchange->wall[0];
+  times[1] = exchange->wall[1];
   times[2] = t_fix - times[0] - times[1];
   double all[3];
   MPI_Allreduce(times, all, 3, MPI_DOUBLE, MPI_MAX, world);
   if (comm->me == 0)
-    utils::logmesg(lmp, "fix {} (fiber/inertialess) wall time: {:.4g} s joint chain solves, {:.4g} s friction "
+    utils::logmesg(lmp, "fix {} (fiber/inertialess) wall time: {:.4g} s fiber solves, {:.4g} s friction "
                         "clusters (gather, solve), {:.4g} s segment velocities and advance (largest over ranks)\n",
                    id, all[0], all[1], all[2]);
 }
@@ -478,15 +477,10 @@ void FixFiberInertialess::reset_dt()
 }
 
 /* ----------------------------------------------------------------------
-   1 max |v - U(x)|, 2 the same times dt (displacement relative to the flow
-   per step), 3 max |omega|, 4 max |omega| dt (rotation per step, rad);
-   friction solve of the last solve (0 without static friction): 5 sticking
-   and 6 sliding contacts, 7 active-set passes (largest over the clusters),
-   8 largest residual of the solved rows, 9 clusters, 10 segments in the
-   largest cluster, 11 contacts with an implicit normal row, 12 the largest
-   change of a gap in one step, |n.(u_b - u_a)| dt, over the contacts of the
-   solve (MODEL.md 7.1: keep it small against the radius) (the same on every
-   rank: every rank solves every cluster)
+   outputs: see enum Output. The friction values are those of the last
+   solve (0 without contact rows) and the same on every rank (every rank
+   solves every cluster). 12 is the accuracy control of MODEL.md 7.1: keep
+   the change of a gap per step small against the radius.
 ------------------------------------------------------------------------- */
 
 double FixFiberInertialess::compute_vector(int n)
@@ -495,13 +489,62 @@ double FixFiberInertialess::compute_vector(int n)
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
-  if (n >= 4) return friction ? friction->stats[n - 4] : 0.0;
-  switch (n) {
-    case 0: return global_max[0];
-    case 1: return global_max[0] * dtv;
-    case 2: return global_max[1];
-    default: return global_max[1] * dtv;
+  const FiberNumerics::SolveStats &st = solve.stats();
+  switch (n + 1) {
+    case REL_SPEED: return global_max[0];
+    case REL_STEP: return global_max[0] * dtv;
+    case SPIN: return global_max[1];
+    case ROTATION_STEP: return global_max[1] * dtv;
+    case STICKING: return st.sticking;
+    case SLIDING: return st.sliding;
+    case PASSES: return st.passes;
+    case CLUSTER_RESIDUAL: return st.cluster_residual;
+    case CLUSTERS: return st.clusters;
+    case LARGEST_CLUSTER: return st.largest_cluster;
+    case IMPLICIT_NORMALS: return st.implicit_normals;
+    default: return st.gap_change;
   }
+}
+
+/* for the other FIBER styles: "mobility" (FiberNumerics::MobilityModel),
+   "eta0", and the contact forces of the last solve: "friction_force" (per
+   atom: force 0-2, sticking contacts 3), "friction_virial" (6, rank 0 holds
+   it all) */
+
+void *FixFiberInertialess::extract(const char *name, int &dim)
+{
+  dim = 0;
+  if (strcmp(name, "mobility") == 0) return &solve.mobility;
+  if (strcmp(name, "eta0") == 0) return &solve.mobility.eta0;
+  if (strcmp(name, "friction_force") == 0) {
+    dim = 2;
+    return exchange->friction;
+  }
+  if (strcmp(name, "friction_virial") == 0) {
+    dim = 1;
+    return exchange->virial;
+  }
+  return nullptr;
+}
+
+int FixFiberInertialess::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  return exchange->pack_forward(n, list, buf);
+}
+
+void FixFiberInertialess::unpack_forward_comm(int n, int first, double *buf)
+{
+  exchange->unpack_forward(n, first, buf);
+}
+
+int FixFiberInertialess::pack_reverse_comm(int n, int first, double *buf)
+{
+  return exchange->pack_reverse(n, first, buf);
+}
+
+void FixFiberInertialess::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  exchange->unpack_reverse(n, list, buf);
 }
 
 /* ---------------------------------------------------------------------- */

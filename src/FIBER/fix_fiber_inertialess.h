@@ -2,6 +2,12 @@
    FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
    fix fiber/inertialess: overdamped (inertialess) motion of fiber segments
    in the ambient linear flow of the (deforming) box. MODEL.md 2-3, 7.4, 7.6.
+
+   The fix owns the velocity solve (fiber_velocity_solve.h) and its segment
+   mobility. Each solve takes the forces of the last force evaluation, the
+   fibers of fix fiber/joint and the contact records of pair fiber/friction,
+   and gives the velocities: data flows one way, positions -> forces and
+   contact records -> solve -> velocities -> advance.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -15,13 +21,29 @@ FixStyle(fiber/inertialess,FixFiberInertialess);
 
 #include "fix.h"
 #include "fiber_flow.h"
-#include "fiber_resistance.h"
+#include "fiber_velocity_solve.h"
 
 namespace LAMMPS_NS {
 
 class FixFiberInertialess : public Fix {
  public:
   enum Scheme { EULER = 0, AB2 = 1, HEUN = 2 };
+  // outputs (compute_vector index + 1, f_ID[n])
+  enum Output {
+    REL_SPEED = 1,       // max |v - U(x)|
+    REL_STEP,            // the same times dt: displacement relative to the flow per step
+    SPIN,                // max |omega|
+    ROTATION_STEP,       // max |omega| dt (rad)
+    STICKING,            // friction contacts of the last solve: sticking,
+    SLIDING,             //   sliding
+    PASSES,              // active-set passes (largest over the clusters)
+    CLUSTER_RESIDUAL,    // largest residual of the cluster solves
+    CLUSTERS,            // friction clusters
+    LARGEST_CLUSTER,     // segments in the largest cluster
+    IMPLICIT_NORMALS,    // contacts with an implicit normal row
+    GAP_CHANGE,          // largest |n.(u_b - u_a)| dt over the contacts of the solve
+    NOUTPUT = GAP_CHANGE
+  };
 
   FixFiberInertialess(class LAMMPS *, int, char **);
   ~FixFiberInertialess() override;
@@ -33,6 +55,11 @@ class FixFiberInertialess : public Fix {
   void reset_dt() override;
   void post_run() override;
   double compute_vector(int) override;
+  void *extract(const char *, int &) override;
+  int pack_forward_comm(int, int *, double *, int, int *) override;
+  void unpack_forward_comm(int, int, double *) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
   void write_restart(FILE *) override;
   void restart(char *) override;
@@ -46,25 +73,23 @@ class FixFiberInertialess : public Fix {
   int maxsize_restart() override;
   double memory_usage() override;
 
-  // for compute stress/slenderbody and the other FIBER styles
-  double viscosity() const { return eta0; }
+  // for compute stress/slenderbody
+  double viscosity() const { return solve.mobility.eta0; }
   FiberNumerics::AmbientFlow current_flow() const;
-  double aspect_ratio_of(double radius, double halflen) const;
-  bool scheme_is_ab2() const { return scheme == AB2 && scheme_given; }
-  // wall time (this rank) since the last setup: 0 joint chain solves, 1
-  // friction clusters (gather and solve), 2 the rest of this fix (segment
-  // velocities, advance, box)
+  // wall time (this rank) since the last setup: 0 fibers solved alone
+  // (chains), 1 friction clusters (gather, solve), 2 the rest of this fix
+  // (segment velocities, advance, box)
   const double *solve_times() const { return times; }
-  // one-entry cache: segments of one geometry share their mobility
-  const FiberNumerics::SegmentMobility &mobility(double radius, double halflen);
 
  private:
-  double eta0;        // fluid viscosity
-  int scheme;         // EULER or AB2
-  bool scheme_given;  // set by the user (else ab2, or euler with implicit hinges)
-  int re_mode;        // RE_FACTOR: r_e = re_value l/b; RE_FIXED: r_e = re_value
-  double re_value;
+  int scheme;         // EULER, AB2 or HEUN
+  bool scheme_given;  // set by the user (else ab2, or heun with implicit rows)
   double dtv;
+  FiberNumerics::VelocitySolve solve;
+  class FiberSolveExchange *exchange;
+  class FixFiberJoint *joint;    // fibers (joint and hinge rows), if defined
+  class PairFiberFriction *pair; // contact records (friction, implicit normals), if recorded
+  class Fix *deform;             // fix deform, whose box must follow our positions
 
   // AB2 history per atom (allocated only for scheme ab2, MODEL.md 7.4):
   // 0-2 relative velocity u = v - U(x) of the previous solve, 3-5 omega of the
@@ -78,17 +103,14 @@ class FixFiberInertialess : public Fix {
   double times[3], t_fix;
   bigint max_stamp;
 
-  double cache_radius, cache_halflen;
-  FiberNumerics::SegmentMobility cache_mob;
-  class FixFiberJoint *joint;    // constraint rows of the joints, if defined
-  class FrictionClusters *friction;    // friction rows of pair fiber/friction, if mu_s > 0
-  class Fix *deform;             // fix deform, whose box must follow our positions
-  void advance_box();
   // Heun: the state at the start of the step (owned atoms, grown to nmax)
   double **start;
   int nmax_start;
+
+  void choose_scheme();
+  void advance_box();
   void heun_step();
-  void solve_velocities(bool shift_history);
+  void solve_velocities(FiberNumerics::VelocitySolve::Stage stage, bool project, bool shift_history);
   void check_segments();
 };
 

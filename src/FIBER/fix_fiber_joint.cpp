@@ -11,7 +11,6 @@
 #include "error.h"
 #include "fiber_hinge.h"
 #include "fiber_quaternion.h"
-#include "fix_fiber_inertialess.h"
 #include "fmt/format.h"
 #include "force.h"
 #include "memory.h"
@@ -25,23 +24,27 @@
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
-using FiberNumerics::ChainJoint;
-using FiberNumerics::ChainLink;
+using FiberNumerics::LatticeImage;
 
 namespace {
 const double INF = std::numeric_limits<double>::infinity();
 // a joint open by more than this (relative to the half-length) at the start
 // of a run is an input error, not drift
 const double GAP_TOL = 1.0e-6;
+
+Eigen::Vector3d unwrapped(const double *x, const double *h, const LatticeImage &n)
+{
+  return Eigen::Map<const Eigen::Vector3d>(x) + FiberNumerics::lattice_vector(h, n);
+}
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
 
 FixFiberJoint::FixFiberJoint(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), fcon(nullptr), tcon(nullptr), stiff_mode(-1), stiff_value(0.0),
-    twist_ratio(0.67), shape_explicit(false), implicit(true), theta_eq(0.0), phi_eq(0.0),
-    nmax_con(0), max_segments(1), shear_rate(0.0), integrator_eta0(0.0), comm_mode(0),
-    diag_stamp(-1)
+    Fix(lmp, narg, arg), stiff_mode(-1), stiff_value(0.0), twist_ratio(0.67), shape_explicit(false),
+    implicit(true), theta_eq(0.0), phi_eq(0.0), max_segments(1), shear_rate(0.0), integrator_eta0(0.0),
+    offsets(nullptr), nmax_offsets(0), offsets_stamp(-1), last_gap(0.0),
+    last_residual(0.0), last_psi(0.0), diag_stamp(-1)
 {
   const std::string usage = "; usage: fix ID group fiber/joint seff <S> | kappa <kb> | ei <EI> | "
                             "rigid [twist <ratio>] [shape data | shape <theta> <phi>] "
@@ -109,43 +112,36 @@ FixFiberJoint::FixFiberJoint(LAMMPS *lmp, int narg, char **arg) :
   if (!atom->molecular || !AtomVecFiberSeg::halflen_of(atom))
     error->all(FLERR, "Fix fiber/joint requires atom_style fiberseg");
 
-  comm_forward = 6;
+  comm_forward = 4;
+  comm_reverse = 3;
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = NOUTPUT;
   global_freq = 1;
   extvector = 0;
-  for (double &d : local_diag) d = 0.0;
   for (double &d : global_diag) d = 0.0;
 }
 
 FixFiberJoint::~FixFiberJoint()
 {
-  memory->destroy(fcon);
-  memory->destroy(tcon);
+  memory->destroy(offsets);
 }
 
 int FixFiberJoint::setmask()
 {
-  return 0;    // works inside fix fiber/inertialess's solve
+  return POST_NEIGHBOR;    // the rows are solved inside fix fiber/inertialess
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixFiberJoint::init()
 {
-  FixFiberInertialess *integ = nullptr;
-  for (int i = 0; i < modify->nfix; i++)
-    if (strcmp(modify->fix[i]->style, "fiber/inertialess") == 0)
-      integ = static_cast<FixFiberInertialess *>(modify->fix[i]);
-  if (!integ) error->all(FLERR, "Fix fiber/joint needs fix fiber/inertialess (the joints are rows of its velocity solve)");
-  if (implicit && integ->scheme_is_ab2())
-    error->all(FLERR, "Fix fiber/joint hinges implicit needs fix fiber/inertialess scheme heun or euler: AB2 "
-                      "does not damp the stiff implicit hinge modes (use scheme heun or euler, or hinges "
-                      "explicit with a time step below the hinge limit)");
+  if (modify->find_fix_by_style("^fiber/inertialess$") < 0)
+    error->all(FLERR, "Fix fiber/joint needs fix fiber/inertialess (the joints are rows of its velocity solve)");
   if (force->newton_bond == 0)
     error->all(FLERR, "Fix fiber/joint needs newton_bond on (the bond direction i -> j gives the "
                       "order of the segments)");
   build_topology();
+  fiber_tables();
 }
 
 /* prev/next of every owned segment from its bonds (stored with atom 1 of the
@@ -181,39 +177,58 @@ void FixFiberJoint::build_topology()
   }
 }
 
-/* ---------------------------------------------------------------------- */
+/* per fiber ID: length, segments, jointed segments; and the ghost cutoff
+   the solve needs: every segment of a fiber within reach of its middle one */
 
 void FixFiberJoint::fiber_tables()
 {
   const int nlocal = atom->nlocal;
   const tagint *mol = atom->molecule;
+  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
   const double *halflen = AtomVecFiberSeg::halflen_of(atom);
   tagint mymax = 0, maxmol;
   for (int i = 0; i < nlocal; i++) mymax = std::max(mymax, mol[i]);
   MPI_Allreduce(&mymax, &maxmol, 1, MPI_LMP_TAGINT, MPI_MAX, world);
   const int nf = static_cast<int>(maxmol) + 1;
-  std::vector<double> len(nf, 0.0);
-  std::vector<int> cnt(nf, 0);
+  std::vector<double> len(nf, 0.0), lmax(nf, 0.0), lmax_all(nf);
+  std::vector<int> cnt(nf, 0), jnt(nf, 0);
   for (int i = 0; i < nlocal; i++) {
     len[mol[i]] += 2.0 * halflen[i];
+    lmax[mol[i]] = std::max(lmax[mol[i]], halflen[i]);
     cnt[mol[i]]++;
+    if (prev[i] || next[i]) jnt[mol[i]]++;
   }
   fiber_length.assign(nf, 0.0);
   fiber_count.assign(nf, 0);
+  fiber_joints.assign(nf, 0);
   MPI_Allreduce(len.data(), fiber_length.data(), nf, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(lmax.data(), lmax_all.data(), nf, MPI_DOUBLE, MPI_MAX, world);
   MPI_Allreduce(cnt.data(), fiber_count.data(), nf, MPI_INT, MPI_SUM, world);
+  MPI_Allreduce(jnt.data(), fiber_joints.data(), nf, MPI_INT, MPI_SUM, world);
   max_segments = 1;
-  double longest = 0.0;
+  double reach = 0.0;
   for (int m = 0; m < nf; m++) {
     max_segments = std::max(max_segments, fiber_count[m]);
-    if (fiber_count[m] > 1) longest = std::max(longest, fiber_length[m]);
+    if (fiber_joints[m] < 2) continue;
+    // centres along the chain are 2 l apart at most: the farthest one is
+    // n - 1 - (n-1)/2 joints from the middle segment
+    const int n = fiber_count[m];
+    reach = std::max(reach, 2.0 * lmax_all[m] * (n - 1 - anchor_position(n)));
   }
-  // the whole fiber must be in the ghost shell of each of its segments
+  if (comm->nprocs == 1 || reach == 0.0) return;    // one rank owns every segment
+  // the rank that owns a fiber's middle segment solves the fiber from copies
+  // of all its segments: they must be ghosts there (1 % for round-off)
+  const double need = 1.01 * reach;
   const double cut = std::max(comm->cutghostuser, neighbor->cutneighmax);
-  if (longest > 0.0 && cut < longest)
-    error->all(FLERR, fmt::format("Fix fiber/joint: the communication cutoff {} is shorter than the "
-                                  "longest fiber ({}); set comm_modify cutoff {} or more", cut, longest,
-                                  longest));
+  if (cut >= need) return;
+  if (comm->cutghostuser > 0.0)
+    error->all(FLERR, fmt::format("Fix fiber/joint: the communication cutoff {} is shorter than the reach of "
+                                  "the longest fiber from its middle segment ({:.6g}); set comm_modify cutoff "
+                                  "{:.6g} or more, or leave it unset", cut, reach, need));
+  comm->cutghostuser = need;
+  if (comm->me == 0)
+    utils::logmesg(lmp, "fix {} (fiber/joint): communication cutoff set to {:.6g}, the reach of the longest "
+                        "fiber from its middle segment\n", id, need);
 }
 
 double FixFiberJoint::kappa_bend(int fiber, double l) const
@@ -232,60 +247,44 @@ double FixFiberJoint::kappa_bend(int fiber, double l) const
 
 /* ---------------------------------------------------------------------- */
 
-void FixFiberJoint::setup(int /*vflag*/) {}
-
-void FixFiberJoint::setup_run(FixFiberInertialess *integ)
+void FixFiberJoint::setup_run(double eta0, double gdot, int integrator_groupbit, const char *integrator_id)
 {
-  integrator_eta0 = integ->viscosity();
-  const FiberNumerics::AmbientFlow flow = integ->current_flow();
-  shear_rate = std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum());    // sqrt(2 E:E)
+  integrator_eta0 = eta0;
+  shear_rate = gdot;
   if (stiff_mode == SEFF && !(shear_rate > 0.0))
     error->all(FLERR, "Fix fiber/joint seff needs the shear rate of a fix deform, and the box is not "
                       "deforming (no fix deform, or 'run 0', for which fix deform sets no rate); give the "
                       "stiffness as kappa or ei instead");
-  fiber_tables();
-  check_topology();
   const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
   for (int i = 0; i < atom->nlocal; i++)
-    if ((prev[i] || next[i]) && (!(atom->mask[i] & groupbit) || !(atom->mask[i] & integ->groupbit)))
+    if ((prev[i] || next[i]) && (!(atom->mask[i] & groupbit) || !(atom->mask[i] & integrator_groupbit)))
       error->one(FLERR, fmt::format("Fix fiber/joint: jointed segment {} is not in the group of fix {} "
                                     "or of fix {}; both must hold every segment of every jointed fiber",
-                                    atom->tag[i], id, integ->id));
+                                    atom->tag[i], id, integrator_id));
   set_rest_rotations();
-}
+  build_chains();    // again: the stiffness is known now
 
-/* every joint joins consecutive segments of one fiber and is closed */
-
-void FixFiberJoint::check_topology()
-{
-  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
-  const tagint *mol = atom->molecule, *tag = atom->tag;
+  // every jointed fiber has its middle segment on some rank (else its joints
+  // form a loop), and its joints are closed
+  const int nf = static_cast<int>(fiber_count.size());
+  std::vector<int> mine(nf, 0), all(nf);
+  for (int c = 0; c < list.size(); c++) mine[list.fiber[c]] = 1;
+  MPI_Allreduce(mine.data(), all.data(), nf, MPI_INT, MPI_MAX, world);
+  for (int m = 0; m < nf; m++)
+    if (fiber_joints[m] > 0 && !all[m])
+      error->all(FLERR, fmt::format("Fix fiber/joint: the joints of fiber {} form a loop; a fiber is an open chain", m));
   double **x = atom->x, **quat = AtomVecFiberSeg::quat_of(atom);
   const double *halflen = AtomVecFiberSeg::halflen_of(atom);
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!next[i]) continue;
-    const int jm = atom->map(next[i]);
-    if (jm < 0)
-      error->one(FLERR, fmt::format("Fix fiber/joint: segment {} joined to {}, which is not within the "
-                                    "communication cutoff (comm_modify cutoff)", tag[i], next[i]));
-    const int j = domain->closest_image(i, jm);
-    if (mol[j] != mol[i])
-      error->one(FLERR, fmt::format("Fix fiber/joint: the joint {} -> {} joins fiber {} to fiber {}; joints "
-                                    "join consecutive segments of one fiber", tag[i], next[i], mol[i], mol[j]));
-    if (prev[j] != tag[i])
-      error->one(FLERR, fmt::format("Fix fiber/joint: segments {} and {} are joined twice or inconsistently",
-                                    tag[i], next[i]));
-    const Eigen::Vector3d pi = FiberNumerics::quat_axis(quat[i]), pj = FiberNumerics::quat_axis(quat[j]);
-    const Eigen::Vector3d gap = (Eigen::Map<const Eigen::Vector3d>(x[i]) + halflen[i] * pi) -
-        (Eigen::Map<const Eigen::Vector3d>(x[j]) - halflen[j] * pj);
-    if (gap.norm() > GAP_TOL * std::max(halflen[i], halflen[j]))
-      error->one(FLERR, fmt::format("Fix fiber/joint: joint {} -> {} is open by {} (the + end of {} must "
-                                    "meet the - end of {})", tag[i], next[i], gap.norm(), tag[i], next[i]));
-  }
-  // loops and broken chains are found by walking every chain once
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++)
-    if (prev[i] || next[i]) walk_chain(i, prev, next);
+  for (int c = 0; c < list.size(); c++)
+    for (int e = list.first[c]; e + 1 < list.first[c + 1]; e++) {
+      const int i = list.atom[e], j = list.atom[e + 1];
+      const Eigen::Vector3d gap = (unwrapped(x[i], domain->h, list.image[e]) + halflen[i] * FiberNumerics::quat_axis(quat[i])) -
+          (unwrapped(x[j], domain->h, list.image[e + 1]) - halflen[j] * FiberNumerics::quat_axis(quat[j]));
+      if (gap.norm() > GAP_TOL * std::max(halflen[i], halflen[j]))
+        error->one(FLERR, fmt::format("Fix fiber/joint: joint {} -> {} is open by {} (the + end of {} must meet "
+                                      "the - end of {})", atom->tag[i], atom->tag[j], gap.norm(), atom->tag[i],
+                                      atom->tag[j]));
+    }
 }
 
 /* the rest rotation q_prev^* q of every joint: from the configuration where
@@ -306,178 +305,178 @@ void FixFiberJoint::set_rest_rotations()
     Eigen::Quaterniond Q;
     if (shape_explicit) Q = Qeq;
     else if (n > 0.0) Q = Eigen::Quaterniond(r[0] / n, r[1] / n, r[2] / n, r[3] / n);
-    else Q = FiberNumerics::relative_rotation(quat[atom->map(prev[i])], quat[i]);
+    else {
+      const int j = atom->map(prev[i]);
+      if (j < 0)
+        error->one(FLERR, fmt::format("Fix fiber/joint: segment {} joined to {}, which is not within the "
+                                      "communication cutoff (comm_modify cutoff)", prev[i], atom->tag[i]));
+      Q = FiberNumerics::relative_rotation(quat[j], quat[i]);
+    }
     if (Q.w() < 0) Q.coeffs() *= -1.0;
     r[0] = Q.w();
     r[1] = Q.x();
     r[2] = Q.y();
     r[3] = Q.z();
   }
-  comm_mode = 1;    // ghosts need the rest rotations of this run now
-  comm->forward_comm_fix(this, 4);
-  comm_mode = 0;
+  comm->forward_comm_fix(this, 4);    // ghosts need the rest rotations of this run now
 }
 
 /* ----------------------------------------------------------------------
-   the chain through local atom i, head first, as indices of images in one
-   unwrapped frame (closest image of each neighbour), into 'chain'
+   the fibers whose middle segment this rank owns (MODEL.md 7.6: one
+   unwrapped frame per fiber, that of the middle segment): head to tail,
+   local copies and their lattice images; checks the topology on the way
 ------------------------------------------------------------------------- */
 
-void FixFiberJoint::walk_chain(int i, const tagint *prev, const tagint *next)
+void FixFiberJoint::setup_post_neighbor()
 {
-  const tagint fib = atom->molecule[i];
-  int cur = i, steps = 0;
-  auto neighbour = [&](int from, tagint id) {
-    const int j = atom->map(id);
+  build_chains();
+}
+
+void FixFiberJoint::post_neighbor()
+{
+  build_chains();
+}
+
+void FixFiberJoint::build_chains()
+{
+  list.clear();
+  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
+  const tagint *tag = atom->tag, *mol = atom->molecule;
+  double **x = atom->x, **quat = AtomVecFiberSeg::quat_of(atom);
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const double *h = domain->h, *h_inv = domain->h_inv;
+  const int *periodic = domain->periodicity;
+  const int nlocal = atom->nlocal;
+  // the nearest image is the joint partner unless a fiber spans half the box
+  const double image_tol = 0.25 * std::min(domain->xprd, std::min(domain->yprd, domain->zprd));
+  auto copy_of = [&](tagint t, tagint fib) {
+    const int j = atom->map(t);
     if (j < 0)
-      error->one(FLERR, fmt::format("Fix fiber/joint: segment {} of fiber {} is not within the "
-                                    "communication cutoff; set comm_modify cutoff to the fiber length",
-                                    id, fib));
-    return domain->closest_image(from, j);
+      error->one(FLERR, fmt::format("Fix fiber/joint: segment {} of fiber {} is not within the communication "
+                                    "cutoff of the rank that solves the fiber (set comm_modify cutoff to at "
+                                    "least half the fiber length)", t, fib));
+    return j;
   };
-  while (prev[cur]) {
-    cur = neighbour(cur, prev[cur]);
-    if (++steps > max_segments)
-      error->one(FLERR, fmt::format("Fix fiber/joint: the joints of fiber {} form a loop; a fiber is an "
-                                    "open chain", fib));
+  // the partner j of a segment at u (a copy with axis p): its image, with
+  // the joint offset sign * (l p + l_j p_j)
+  auto step = [&](const Eigen::Vector3d &u, int i, int j, double sign, LatticeImage &n) {
+    const Eigen::Vector3d off = sign * (halflen[i] * FiberNumerics::quat_axis(quat[i]) + halflen[j] * FiberNumerics::quat_axis(quat[j]));
+    const Eigen::Vector3d d = Eigen::Map<const Eigen::Vector3d>(x[j]) - (u + off);
+    n = FiberNumerics::nearest_image(h_inv, periodic, d);
+    for (int k = 0; k < 3; k++) n[k] = -n[k];
+    const Eigen::Vector3d uj = unwrapped(x[j], h, n);
+    if ((uj - u - off).norm() > image_tol)
+      error->one(FLERR, fmt::format("Fix fiber/joint: segments {} and {} are joined but {} apart (the joint is "
+                                    "broken, or the box is too small for the fiber)", tag[i], tag[j], (uj - u).norm()));
+    return uj;
+  };
+  std::vector<LatticeImage> back_image;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(prev[i] || next[i])) continue;
+    const tagint fib = mol[i];
+    const int n = fiber_count[fib], pos = anchor_position(n);
+    // i is the anchor if the head is exactly pos joints back
+    int cur = i, k = 0;
+    walk.clear();
+    back_image.clear();
+    Eigen::Vector3d u = Eigen::Map<const Eigen::Vector3d>(x[i]);
+    walk.push_back(i);
+    back_image.push_back({0, 0, 0});
+    while (prev[cur] && k < pos) {
+      const int j = copy_of(prev[cur], fib);
+      LatticeImage img;
+      u = step(u, cur, j, -1.0, img);
+      cur = j;
+      walk.push_back(cur);
+      back_image.push_back(img);
+      k++;
+    }
+    if (prev[cur] || k != pos) continue;    // not the middle segment
+    // head to anchor, then on to the tail
+    const int c = list.size();
+    for (int w = static_cast<int>(walk.size()) - 1; w >= 0; w--) {
+      list.atom.push_back(walk[w]);
+      list.image.push_back(back_image[w]);
+    }
+    cur = i;
+    u = Eigen::Map<const Eigen::Vector3d>(x[i]);
+    int length = static_cast<int>(walk.size());
+    while (next[cur]) {
+      const int j = copy_of(next[cur], fib);
+      if (mol[j] != fib)
+        error->one(FLERR, fmt::format("Fix fiber/joint: the joint {} -> {} joins fiber {} to fiber {}; joints "
+                                      "join consecutive segments of one fiber", tag[cur], next[cur], fib, mol[j]));
+      if (prev[j] != tag[cur])
+        error->one(FLERR, fmt::format("Fix fiber/joint: segments {} and {} are joined twice or inconsistently",
+                                      tag[cur], next[cur]));
+      if (++length > max_segments)
+        error->one(FLERR, fmt::format("Fix fiber/joint: the joints of fiber {} form a loop; a fiber is an "
+                                      "open chain", fib));
+      LatticeImage img;
+      u = step(u, cur, j, 1.0, img);
+      cur = j;
+      list.atom.push_back(cur);
+      list.image.push_back(img);
+    }
+    if (length != n)
+      error->one(FLERR, fmt::format("Fix fiber/joint: fiber {} has {} segments but only {} of them are "
+                                    "joined into one chain with segment {}", fib, n, length, tag[i]));
+    list.first.push_back(static_cast<int>(list.atom.size()));
+    list.fiber.push_back(fib);
+    list.head.push_back(tag[list.atom[list.first[c]]]);
+    for (int e = list.first[c]; e < list.first[c + 1]; e++) {
+      const bool last = e + 1 == list.first[c + 1];
+      const double kb = last ? 0.0 : kappa_bend(fib, 0.5 * (halflen[list.atom[e]] + halflen[list.atom[e + 1]]));
+      list.kb.push_back(kb);
+      list.kt.push_back(twist_ratio * kb);
+    }
   }
-  chain.clear();
-  chain.push_back(cur);
-  while (next[cur]) {
-    cur = neighbour(cur, next[cur]);
-    chain.push_back(cur);
-    if (static_cast<int>(chain.size()) > max_segments)
-      error->one(FLERR, fmt::format("Fix fiber/joint: the joints of fiber {} form a loop; a fiber is an "
-                                    "open chain", fib));
-  }
-  if (static_cast<int>(chain.size()) != fiber_count[fib])
-    error->one(FLERR, fmt::format("Fix fiber/joint: fiber {} has {} segments but only {} of them are "
-                                  "joined into one chain with segment {}", fib, fiber_count[fib],
-                                  chain.size(), atom->tag[i]));
 }
 
 /* ---------------------------------------------------------------------- */
 
-void FixFiberJoint::constrain(const FiberNumerics::AmbientFlow &flow, FixFiberInertialess *integ, bool project,
-                              const std::vector<char> *skip)
+void FixFiberJoint::record_solve(double gap_before, double residual, double psi, bool projected)
 {
-  if (atom->nmax > nmax_con) {
-    nmax_con = atom->nmax;
-    memory->grow(fcon, nmax_con, 3, "fiber/joint:fcon");
-    memory->grow(tcon, nmax_con, 3, "fiber/joint:tcon");
-  }
-  const int nlocal = atom->nlocal;
-  for (int i = 0; i < nlocal; i++) fcon[i][0] = fcon[i][1] = fcon[i][2] = tcon[i][0] = tcon[i][1] = tcon[i][2] = 0.0;
-  comm_mode = 0;
-  comm->forward_comm_fix(this, 6);    // ghosts carry the total force and torque
-
-  const tagint *prev = AtomVecFiberSeg::prev_of(atom), *next = AtomVecFiberSeg::next_of(atom);
-  const tagint *tag = atom->tag, *mol = atom->molecule;
-  double **x = atom->x, **f = atom->f, **torque = atom->torque;
-  double **quat = AtomVecFiberSeg::quat_of(atom), **rest = AtomVecFiberSeg::rest_of(atom);
-  const double *radius = atom->radius, *halflen = AtomVecFiberSeg::halflen_of(atom);
-  const FiberNumerics::HingeMode mode = implicit ? FiberNumerics::HingeMode::Implicit
-                                                 : FiberNumerics::HingeMode::Explicit;
-  const double dt = update->dt;
-  done.assign(nlocal, 0);
-  double sum_th = 0, sum_ph = 0, max_gap = 0, max_res = 0, njoint = 0, max_psi = 0;
-  FiberNumerics::ChainDiagnostics diag;
-
-  for (int i = 0; i < nlocal; i++) {
-    if (done[i] || (!prev[i] && !next[i])) continue;
-    walk_chain(i, prev, next);
-    const int n = static_cast<int>(chain.size());
-    links.resize(n);
-    joints.resize(n - 1);
-    for (int s = 0; s < n; s++) {
-      const int c = chain[s];
-      ChainLink &L = links[s];
-      L.x = Eigen::Map<const Eigen::Vector3d>(x[c]);
-      L.q = FiberNumerics::to_eigen(quat[c]);
-      L.p = FiberNumerics::quat_axis(quat[c]);
-      L.l = halflen[c];
-      L.m = integ->mobility(radius[c], halflen[c]);
-      L.F = Eigen::Map<const Eigen::Vector3d>(f[c]);
-      L.T = Eigen::Map<const Eigen::Vector3d>(torque[c]);
-      if (s > 0) {
-        const double kb = kappa_bend(mol[c], 0.5 * (halflen[c] + halflen[chain[s - 1]]));
-        joints[s - 1] = {FiberNumerics::to_eigen(rest[c]), kb, twist_ratio * kb};
-      }
-    }
-    // joint gaps before the projection closes them (output 3)
-    gaps.resize(n - 1);
-    for (int s = 0; s + 1 < n; s++)
-      gaps[s] = ((links[s].x + links[s].l * links[s].p) - (links[s + 1].x - links[s + 1].l * links[s + 1].p)).norm();
-    if (project) {
-      FiberNumerics::project_chain(links, dx);
-      for (int s = 0; s < n; s++) {
-        const int c = chain[s], o = atom->map(tag[c]);
-        for (int k = 0; k < 3; k++) {
-          x[c][k] += dx[s][k];
-          if (o != c && o >= 0 && o < nlocal) x[o][k] += dx[s][k];
-        }
-        links[s].x += dx[s];
-      }
-    }
-    const tagint fib = mol[i];
-    const bool clustered = skip && fib > 0 && static_cast<size_t>(fib) < skip->size() && (*skip)[fib];
-    if (clustered) solver.measure(links, joints, diag);
-    else solver.solve(flow, links, joints, mode, dt, Fc, Tc, diag);
-    if (!diag.ok)
-      error->one(FLERR, fmt::format("Fix fiber/joint: the joint system of fiber {} is not positive "
-                                    "definite (degenerate segments?)", mol[i]));
-    const auto &rep = solver.report();
-    for (int s = 0; s < n; s++) {
-      const int o = atom->map(tag[chain[s]]);
-      if (o < 0 || o >= nlocal) continue;
-      done[o] = 1;
-      for (int k = 0; k < 3 && !clustered; k++) {
-        fcon[o][k] = Fc[s][k];
-        tcon[o][k] = Tc[s][k];
-      }
-      if (s > 0) {    // joint s-1 is counted by the owner of its second segment
-        const auto &r = rep[s - 1];
-        sum_th += r.dtheta;
-        sum_ph += r.dphi;
-        max_gap = std::max(max_gap, gaps[s - 1]);
-        max_res = std::max(max_res, r.residual);
-        max_psi = std::max(max_psi, r.psi);
-        njoint += 1.0;
-      }
-    }
-  }
-  // the projection moved owned segments and this rank's chain images; other
-  // ghost images (and other ranks' copies) follow now, so that everything
-  // after the solve (computes, output) sees one configuration
-  if (project) comm->forward_comm();
-  local_diag[0] = sum_th;
-  local_diag[1] = sum_ph;
-  local_diag[2] = max_gap;
-  local_diag[3] = max_res;
-  local_diag[4] = njoint;
-  local_diag[5] = max_psi;
+  if (projected) last_gap = gap_before;
+  last_residual = residual;
+  last_psi = psi;
   diag_stamp = -1;
 }
 
 /* ----------------------------------------------------------------------
-   1 mean |theta - theta_eq|, 2 mean |phi - phi_eq| over joints (rad),
-   3 max joint gap before projection, 4 max residual of the solved rows,
-   5 number of joints, 6 max |psi| (largest hinge deviation, rad)
+   1 mean |theta - theta_eq|, 2 mean |phi - phi_eq| over joints (rad), from
+   the current orientations; 3 max joint gap before the last projection,
+   4 max residual of the solved rows, 5 number of joints, 6 max |psi|
+   (largest hinge deviation, rad) of the last solve
 ------------------------------------------------------------------------- */
 
 double FixFiberJoint::compute_vector(int n)
 {
   if (diag_stamp != update->ntimestep) {
-    double sums[3] = {local_diag[0], local_diag[1], local_diag[4]}, gs[3];
-    double maxs[3] = {local_diag[2], local_diag[3], local_diag[5]}, gm[3];
+    double **quat = AtomVecFiberSeg::quat_of(atom), **rest = AtomVecFiberSeg::rest_of(atom);
+    double sums[3] = {0.0, 0.0, 0.0}, gs[3];
+    for (int c = 0; c < list.size(); c++)
+      for (int e = list.first[c]; e + 1 < list.first[c + 1]; e++) {
+        const int a = list.atom[e], b = list.atom[e + 1];
+        double th, ph, th0, ph0;
+        FiberNumerics::bend_twist(FiberNumerics::relative_rotation(quat[a], quat[b]), th, ph);
+        FiberNumerics::bend_twist(FiberNumerics::to_eigen(rest[b]), th0, ph0);
+        double dph = ph - ph0;
+        if (dph > M_PI) dph -= 2 * M_PI;
+        if (dph < -M_PI) dph += 2 * M_PI;
+        sums[0] += std::fabs(th - th0);
+        sums[1] += std::fabs(dph);
+        sums[2] += 1.0;
+      }
+    double maxs[3] = {last_gap, last_residual, last_psi}, gm[3];
     MPI_Allreduce(sums, gs, 3, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(maxs, gm, 3, MPI_DOUBLE, MPI_MAX, world);
-    global_diag[0] = gs[2] > 0 ? gs[0] / gs[2] : 0.0;
-    global_diag[1] = gs[2] > 0 ? gs[1] / gs[2] : 0.0;
-    global_diag[2] = gm[0];
-    global_diag[3] = gm[1];
-    global_diag[4] = gs[2];
-    global_diag[5] = gm[2];
+    global_diag[MEAN_BEND - 1] = gs[2] > 0 ? gs[0] / gs[2] : 0.0;
+    global_diag[MEAN_TWIST - 1] = gs[2] > 0 ? gs[1] / gs[2] : 0.0;
+    global_diag[GAP - 1] = gm[0];
+    global_diag[RESIDUAL - 1] = gm[1];
+    global_diag[JOINTS - 1] = gs[2];
+    global_diag[HINGE_PSI - 1] = gm[2];
     diag_stamp = update->ntimestep;
   }
   return global_diag[n];
@@ -485,36 +484,60 @@ double FixFiberJoint::compute_vector(int n)
 
 /* ---------------------------------------------------------------------- */
 
-int FixFiberJoint::pack_forward_comm(int n, int *list, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+double **FixFiberJoint::centroid_offsets()
 {
-  int m = 0;
-  if (comm_mode == 0) {
-    double **f = atom->f, **torque = atom->torque;
-    for (int i = 0; i < n; i++) {
-      const int j = list[i];
-      for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
-      for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
-    }
-  } else {
-    double **rest = AtomVecFiberSeg::rest_of(atom);
-    for (int i = 0; i < n; i++)
-      for (int k = 0; k < 4; k++) buf[m++] = rest[list[i]][k];
+  if (offsets_stamp == update->ntimestep && nmax_offsets >= atom->nmax) return offsets;
+  if (atom->nmax > nmax_offsets) {
+    nmax_offsets = atom->nmax;
+    memory->grow(offsets, nmax_offsets, 3, "fiber/joint:offsets");
   }
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; i++) offsets[i][0] = offsets[i][1] = offsets[i][2] = 0.0;
+  double **x = atom->x;
+  for (int c = 0; c < list.size(); c++) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int e = list.first[c]; e < list.first[c + 1]; e++) centroid += unwrapped(x[list.atom[e]], domain->h, list.image[e]);
+    centroid /= list.length(c);
+    for (int e = list.first[c]; e < list.first[c + 1]; e++) {
+      const Eigen::Vector3d dr = unwrapped(x[list.atom[e]], domain->h, list.image[e]) - centroid;
+      for (int k = 0; k < 3; k++) offsets[list.atom[e]][k] = dr[k];
+    }
+  }
+  if (comm->nprocs > 1) comm->reverse_comm_fix(this, 3);
+  offsets_stamp = update->ntimestep;
+  return offsets;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixFiberJoint::pack_forward_comm(int n, int *list_, double *buf, int /*pbc_flag*/, int * /*pbc*/)
+{
+  double **rest = AtomVecFiberSeg::rest_of(atom);
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 4; k++) buf[m++] = rest[list_[i]][k];
   return m;
 }
 
 void FixFiberJoint::unpack_forward_comm(int n, int first, double *buf)
 {
+  double **rest = AtomVecFiberSeg::rest_of(atom);
   int m = 0;
-  if (comm_mode == 0) {
-    double **f = atom->f, **torque = atom->torque;
-    for (int i = first; i < first + n; i++) {
-      for (int k = 0; k < 3; k++) f[i][k] = buf[m++];
-      for (int k = 0; k < 3; k++) torque[i][k] = buf[m++];
-    }
-  } else {
-    double **rest = AtomVecFiberSeg::rest_of(atom);
-    for (int i = first; i < first + n; i++)
-      for (int k = 0; k < 4; k++) rest[i][k] = buf[m++];
-  }
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 4; k++) rest[i][k] = buf[m++];
+}
+
+int FixFiberJoint::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 3; k++) buf[m++] = offsets[i][k];
+  return m;
+}
+
+void FixFiberJoint::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) offsets[list_[i]][k] += buf[m++];
 }

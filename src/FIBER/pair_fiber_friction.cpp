@@ -9,15 +9,17 @@
 #include "comm.h"
 #include "error.h"
 #include "fiber_quaternion.h"
+#include "domain.h"
+#include "fiber_flow.h"
 #include "fiber_segment_contact.h"
-#include "fix_fiber_inertialess.h"
+#include "fiber_segment_velocity.h"
+#include "fix.h"
 #include "fmt/format.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
 #include "neigh_list.h"
 #include "neighbor.h"
-#include "pair_fiber_friction_clusters.h"
 #include "update.h"
 
 #include <cmath>
@@ -45,8 +47,8 @@ constexpr double DEFAULT_IMPLICIT_RATE_DT = 0.05;
 
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
-    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), friction_gap(-1.0), scaled(false), eta0(0.0), gdot(0.0), maxl(0.0), maxb(0.0),
-    integrator(nullptr), fcontact(nullptr), nmax_contact(0), friction_clusters(nullptr)
+    mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), friction_gap(-1.0), scaled(false), gdot(0.0), maxl(0.0), maxb(0.0),
+    have_mobility(false), fcontact(nullptr), nmax_contact(0), recording(false), axis(nullptr), nmax_axis(0)
 {
   for (double &w : contact_virial) w = 0.0;
   for (double &w : normal_virial) w = 0.0;
@@ -62,8 +64,8 @@ PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
 PairFiberFriction::~PairFiberFriction()
 {
   delete[] pvector;
-  delete friction_clusters;
   memory->destroy(fcontact);
+  memory->destroy(axis);
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
@@ -204,12 +206,8 @@ void PairFiberFriction::init_style()
     error->all(FLERR, fmt::format("Pair style fiber/friction with {} needs newton_pair on (each contact "
                                   "is recorded once, by the owner of its first segment)",
                                   fric ? "static friction (mu_s > 0)" : "normal implicit"));
-  fric = fric || normal_implicit;
-  if (fric && !friction_clusters) friction_clusters = new FrictionClusters(lmp);
-  if (!fric && friction_clusters) {
-    delete friction_clusters;
-    friction_clusters = nullptr;
-  }
+  recording = fric || normal_implicit;
+  records.clear();
 
   // the scaled law needs eta0 and the shear rate (MODEL.md 1.4): at setup()
   scaled = false;
@@ -229,24 +227,27 @@ void PairFiberFriction::init_style()
   maxb = all[1];
 }
 
-/* the rate of fix deform is set in its init(), after the pair styles' */
+/* the rate of fix deform is set in its init(), after the pair styles';
+   the mobility (eta0, r_e) is that of fix fiber/inertialess */
 
 void PairFiberFriction::setup()
 {
-  eta0 = gdot = 0.0;
-  integrator = nullptr;
-  for (int k = 0; k < modify->nfix; k++)
-    if (strcmp(modify->fix[k]->style, "fiber/inertialess") == 0)
-      integrator = static_cast<FixFiberInertialess *>(modify->fix[k]);
-  if (!scaled) return;
-  for (int k = 0; k < modify->nfix; k++)
-    if (strcmp(modify->fix[k]->style, "fiber/inertialess") == 0) {
-      auto *integ = static_cast<FixFiberInertialess *>(modify->fix[k]);
-      eta0 = integ->viscosity();
-      const auto flow = integ->current_flow();
-      gdot = std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum());
+  have_mobility = false;
+  const int ifix = modify->find_fix_by_style("^fiber/inertialess$");
+  if (ifix >= 0) {
+    int dim;
+    const auto *m = static_cast<const FiberNumerics::MobilityModel *>(modify->fix[ifix]->extract("mobility", dim));
+    if (m) {
+      mobility = *m;
+      mobility.forget();
+      have_mobility = true;
     }
-  if (!(eta0 > 0.0))
+  }
+  const double hbox[6] = {domain->xprd, domain->yprd, domain->zprd, domain->yz, domain->xz, domain->xy};
+  const FiberNumerics::AmbientFlow flow = FiberNumerics::ambient_flow(hbox, domain->h_rate, domain->h_ratelo, domain->boxlo);
+  gdot = std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum());
+  if (!scaled) return;
+  if (!have_mobility)
     error->all(FLERR, "Pair fiber/friction 'scaled' coefficients need fix fiber/inertialess (eta0)");
   if (!(gdot > 0.0))
     error->all(FLERR, "Pair fiber/friction 'scaled' coefficients scale with the shear rate of fix "
@@ -278,8 +279,25 @@ double PairFiberFriction::init_one(int i, int j)
 }
 
 /* ----------------------------------------------------------------------
+   relative normal mobility m_n of two segments at a contact (MODEL.md 7.1):
+   the gap relaxes at a F e^(-a h) m_n
+------------------------------------------------------------------------- */
+
+double PairFiberFriction::relative_normal_mobility(int i, int j, const Eigen::Vector3d &pi, const Eigen::Vector3d &pj,
+                                                   double si, double tj, const Eigen::Vector3d &n)
+{
+  const double *radius = atom->radius, *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const FiberNumerics::SegmentMobility mi = mobility.of(radius[i], halflen[i]);
+  const FiberNumerics::SegmentMobility &mj = mobility.of(radius[j], halflen[j]);
+  const double ci = pi.dot(n), cj = pj.dot(n);
+  return mi.mu_t_perp + (mi.mu_t_par - mi.mu_t_perp) * ci * ci + mi.mu_r_perp * si * si * (1.0 - ci * ci) +
+      mj.mu_t_perp + (mj.mu_t_par - mj.mu_t_perp) * cj * cj + mj.mu_r_perp * tj * tj * (1.0 - cj * cj);
+}
+
+/* ----------------------------------------------------------------------
    normal force on i from j: -F exp(-a h) n at the closest axis points,
-   torques (c - r) x F, equal and opposite on j (MODEL.md 1.4, 2.6)
+   torques (c - r) x F, equal and opposite on j (MODEL.md 1.4, 2.6); the
+   contacts with rows in the velocity solve are recorded
 ------------------------------------------------------------------------- */
 
 void PairFiberFriction::compute(int eflag, int vflag)
@@ -294,21 +312,25 @@ void PairFiberFriction::compute(int eflag, int vflag)
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
+  const double dt = update->dt;
   double ncontact = 0.0, fsum = 0.0;
+  const int nall = nlocal + atom->nghost;
   if (atom->nmax > nmax_contact) {
     nmax_contact = atom->nmax;
     memory->grow(fcontact, nmax_contact, 5, "pair:fcontact");
+    memory->grow(axis, nmax_contact, 3, "pair:axis");
   }
-  const int nall = nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++)
+  for (int i = 0; i < nall; i++) {
     for (int k = 0; k < 5; k++) fcontact[i][k] = 0.0;
+    const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
+    axis[i][0] = p[0], axis[i][1] = p[1], axis[i][2] = p[2];
+  }
   double W[6] = {0, 0, 0, 0, 0, 0};
-  if (friction_clusters) friction_clusters->clear_records();
+  records.clear();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii], itype = type[i];
-    const Eigen::Map<const Eigen::Vector3d> ri(x[i]);
-    const Eigen::Vector3d pi = FiberNumerics::quat_axis(quat[i]);
+    const Eigen::Map<const Eigen::Vector3d> ri(x[i]), pi(axis[i]);
     const int *jlist = firstneigh[i];
     for (int jj = 0; jj < numneigh[i]; jj++) {
       // joined segments (1-2) never touch, whatever the special factors
@@ -316,27 +338,29 @@ void PairFiberFriction::compute(int eflag, int vflag)
       if (sbmask(jlist[jj]) == 1) continue;
       const int j = jlist[jj] & NEIGHMASK, jtype = type[j];
       if (exclude_fiber && mol[i] == mol[j]) continue;
-      const Eigen::Map<const Eigen::Vector3d> rj(x[j]);
-      const Eigen::Vector3d pj = FiberNumerics::quat_axis(quat[j]);
+      const Eigen::Map<const Eigen::Vector3d> rj(x[j]), pj(axis[j]);
+      // no contact if the centres are farther apart than both reaches
+      const double reach = halflen[i] + halflen[j] + radius[i] + radius[j] + hcut[itype][jtype];
+      if ((ri - rj).squaredNorm() >= reach * reach) continue;
       const FiberNumerics::SegmentContact c = FiberNumerics::segment_contact(ri, pi, halflen[i], rj, pj, halflen[j]);
       const double h = c.d - radius[i] - radius[j];
       if (h >= hcut[itype][jtype]) continue;
       double F = Fcoef[itype][jtype], a = acoef[itype][jtype];
       if (law[itype][jtype] == SCALED) {
         const double l = 0.5 * (halflen[i] + halflen[j]), b = 0.5 * (radius[i] + radius[j]);
-        F *= MY_PI * eta0 * l * b * gdot;
+        F *= MY_PI * mobility.eta0 * l * b * gdot;
         a /= b;
       }
       const double fn = F * std::exp(-a * h);
       const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
       const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
+      const bool both = j < nlocal || newton_pair;
       for (int k = 0; k < 3; k++) {
         f[i][k] += Fi[k];
         torque[i][k] += Ti[k];
         fcontact[i][k] += Fi[k];
       }
-      const double share = (j < nlocal || newton_pair) ? 1.0 : 0.5;
-      if (j < nlocal || newton_pair) {
+      if (both) {
         const Eigen::Vector3d Tj = (c.t * pj).cross(-Fi);
         for (int k = 0; k < 3; k++) {
           f[j][k] -= Fi[k];
@@ -345,6 +369,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
         }
       }
       // contact virial (x_i - x_j) F_ij, j the image of the neighbor list
+      const double share = both ? 1.0 : 0.5;
       const Eigen::Vector3d rij = ri - rj;
       W[0] += share * rij[0] * Fi[0];
       W[1] += share * rij[1] * Fi[1];
@@ -354,39 +379,41 @@ void PairFiberFriction::compute(int eflag, int vflag)
       W[5] += share * 0.5 * (rij[1] * Fi[2] + rij[2] * Fi[1]);
       ncontact += share;
       fsum += share * fn;
-      // relaxation rate of the gap, a F e^(-a h) m_n with the relative normal
-      // mobility m_n of the two segments at the contact (MODEL.md 7.1): an
-      // explicit step needs rate * dt < 2 (euler, heun), < 1 (ab2)
-      double rate_dt = 0.0;
-      if (integrator) {
-        const auto &mi = integrator->mobility(radius[i], halflen[i]);
-        double mn = mi.mu_t_perp + (mi.mu_t_par - mi.mu_t_perp) * std::pow(pi.dot(c.n), 2);
-        Eigen::Vector3d lev = (c.s * pi).cross(c.n);
-        mn += mi.mu_r_perp * lev.squaredNorm();
-        const auto &mj = integrator->mobility(radius[j], halflen[j]);
-        mn += mj.mu_t_perp + (mj.mu_t_par - mj.mu_t_perp) * std::pow(pj.dot(c.n), 2);
-        lev = (c.t * pj).cross(c.n);
-        mn += mj.mu_r_perp * lev.squaredNorm();
-        rate_dt = a * fn * mn * update->dt;
-        fcontact[i][4] = std::max(fcontact[i][4], rate_dt);
-        if (j < nlocal || newton_pair) fcontact[j][4] = std::max(fcontact[j][4], rate_dt);
+      // relaxation rate of the gap times dt (MODEL.md 7.1): an explicit step
+      // needs rate * dt < 2 (euler, heun), < 1 (ab2)
+      const double rate_dt = have_mobility ? a * fn * relative_normal_mobility(i, j, pi, pj, c.s, c.t, c.n) * dt : 0.0;
+      fcontact[i][3] += 1.0;
+      fcontact[i][4] = std::max(fcontact[i][4], rate_dt);
+      if (both) {
+        fcontact[j][3] += 1.0;
+        fcontact[j][4] = std::max(fcontact[j][4], rate_dt);
       }
-      // rows of the constraint solve: friction (mu_s > 0), and the linearly
+      // rows of the velocity solve: friction (mu_s > 0), and the linearly
       // implicit normal force of stiff contacts, compliance 1/(a dt F_N)
       const bool implicit_row = normal_implicit && rate_dt > implicit_rate_dt;
       const bool friction_row =
           mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 ? a * h < DEFAULT_AHF : h < friction_gap);
-      if (friction_clusters && (friction_row || implicit_row)) {
+      if (recording && (friction_row || implicit_row)) {
         // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
         // centres of i and of the image j of the neighbor list
         const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
-        friction_clusters->add_record(atom->tag[i], atom->tag[j], mol[i], mol[j], ra.data(), rb.data(),
-                                      c.n.data(), fn, friction_row ? mu_s[itype][jtype] : 0.0,
-                                      friction_row ? mu_k[itype][jtype] : 0.0, dx.data(),
-                                      implicit_row ? 1.0 / (a * update->dt * fn) : 0.0);
+        FiberNumerics::ContactRecord R;
+        R.tag_a = atom->tag[i];
+        R.tag_b = atom->tag[j];
+        R.fiber_a = mol[i];
+        R.fiber_b = mol[j];
+        for (int k = 0; k < 3; k++) {
+          R.ra[k] = ra[k];
+          R.rb[k] = rb[k];
+          R.n[k] = c.n[k];
+          R.dx[k] = dx[k];
+        }
+        R.fn = fn;
+        R.mu_s = friction_row ? mu_s[itype][jtype] : 0.0;
+        R.mu_k = friction_row ? mu_k[itype][jtype] : 0.0;
+        R.compliance = implicit_row ? 1.0 / (a * dt * fn) : 0.0;
+        records.push_back(R);
       }
-      fcontact[i][3] += 1.0;
-      if (j < nlocal || newton_pair) fcontact[j][3] += 1.0;
       // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, Fi[0], Fi[1], Fi[2], rij[0], rij[1], rij[2]);
     }
@@ -419,24 +446,17 @@ void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
 }
 
 /* for compute stress/slenderbody and compute fiber/contact/atom:
-   "contact_virial" (6, this rank's share, normal and friction forces),
-   "fcontact" (per atom: normal contact force 0-2, number of contacts 3,
-   largest gap relaxation rate times dt 4, of the last force evaluation),
-   "ffriction" (per atom: friction force 0-2, sticking contacts 3, of the
-   last solve; nullptr without friction) */
+   "contact_virial" (6, this rank's share of the normal forces; the friction
+   part is the velocity solve's, fix fiber/inertialess), "fcontact" (per
+   atom: normal contact force 0-2, number of contacts 3, largest gap
+   relaxation rate times dt 4, of the last force evaluation) */
 
 void *PairFiberFriction::extract(const char *name, int &dim)
 {
   if (strcmp(name, "contact_virial") == 0) {
-    // normal forces of the force evaluation + friction forces of the last solve
-    for (int k = 0; k < 6; k++)
-      contact_virial[k] = normal_virial[k] + (friction_clusters ? friction_clusters->virial[k] : 0.0);
+    for (int k = 0; k < 6; k++) contact_virial[k] = normal_virial[k];
     dim = 1;
     return contact_virial;
-  }
-  if (strcmp(name, "ffriction") == 0) {
-    dim = 2;
-    return friction_clusters ? friction_clusters->ffric : nullptr;
   }
   if (strcmp(name, "fcontact") == 0) {
     dim = 2;

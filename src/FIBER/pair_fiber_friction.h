@@ -3,7 +3,9 @@
    pair_style fiber/friction: contacts between spherocylinder segments,
    normal repulsion F exp(-a h) on the surface gap h (MODEL.md 1.4, 2.6),
    and static friction as constraint rows of the velocity solve of fix
-   fiber/inertialess (MODEL.md 2.7, 7.5; pair_fiber_friction_clusters.h).
+   fiber/inertialess (MODEL.md 2.7, 7.5): the force evaluation records the
+   contacts that take part in the solve (fiber_contact_record.h), and fix
+   fiber/inertialess reads them (fiber_solve_exchange.h).
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -16,6 +18,11 @@ PairStyle(fiber/friction,PairFiberFriction);
 #define LMP_PAIR_FIBER_FRICTION_H
 
 #include "pair.h"
+#include <Eigen/Core>
+#include "fiber_contact_record.h"
+#include "fiber_mobility.h"
+
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -32,8 +39,10 @@ class PairFiberFriction : public Pair {
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   void *extract(const char *, int &) override;
-  // the friction solve, or nullptr when no type pair has mu_s > 0
-  class FrictionClusters *friction() const { return friction_clusters; }
+  // contacts of the last force evaluation with rows in the velocity solve:
+  // static friction (some type pair has mu_s > 0) or implicit normal forces
+  bool records_contacts() const { return recording; }
+  const std::vector<FiberNumerics::ContactRecord> &contact_records() const { return records; }
   bool normal_is_implicit() const { return normal_implicit != 0; }
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
@@ -51,9 +60,12 @@ class PairFiberFriction : public Pair {
   double implicit_rate_dt;    // ...of the contacts with gap relaxation rate * dt above this
   double friction_gap;        // friction rows for gaps below this (< 0: a h < 5)
   bool scaled;           // some type pair uses the scaled law
-  double eta0, gdot;     // for the scaled law, from fix fiber/inertialess and the box
+  double gdot;           // for the scaled law: shear rate of the box (eta0: the mobility model)
   double maxl, maxb;     // largest half-length and radius, for the neighbor cutoff
-  class FixFiberInertialess *integrator;    // for the mobilities in the stiffness estimate
+  // the segment mobility of fix fiber/inertialess (a copy: its own cache),
+  // for the stiffness estimate of contacts; valid if have_mobility
+  FiberNumerics::MobilityModel mobility;
+  bool have_mobility;
 
   // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
   // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and
@@ -62,10 +74,15 @@ class PairFiberFriction : public Pair {
   double **fcontact;
   int nmax_contact;
 
-  class FrictionClusters *friction_clusters;
+  bool recording;
+  std::vector<FiberNumerics::ContactRecord> records;
+  double **axis;    // axis p of every local and ghost atom, this force evaluation
+  int nmax_axis;
 
   void allocate();
   double gap_cutoff(int i, int j) const;
+  double relative_normal_mobility(int i, int j, const Eigen::Vector3d &pi, const Eigen::Vector3d &pj,
+                                  double si, double tj, const Eigen::Vector3d &n);
 };
 
 }    // namespace LAMMPS_NS

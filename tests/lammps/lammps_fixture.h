@@ -7,6 +7,8 @@
 #include "compute.h"
 #include "fiber_register.h"
 #include "fix.h"
+#include "fix_fiber_inertialess.h"
+#include "fix_fiber_joint.h"
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
@@ -24,9 +26,18 @@
 
 namespace FiberTest {
 
+using LAMMPS_NS::FixFiberInertialess;
+using LAMMPS_NS::FixFiberJoint;
+
 const double PI = 3.14159265358979323846;
 
 // scratch file path: FIBER_TEST_TMP (ctest sets it to the build's tests/tmp)
+// output n (the f_ID[n] of an input script: an Output enum of the fix)
+inline double output(LAMMPS_NS::Fix *fix, int n)
+{
+  return fix->compute_vector(n - 1);
+}
+
 inline std::string tmp(const std::string &name)
 {
   const char *dir = std::getenv("FIBER_TEST_TMP");

@@ -13,6 +13,7 @@
 #include "update.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_contact.h"
+#include "pair_fiber_friction.h"
 
 #include <algorithm>
 #include <gtest/gtest.h>
@@ -80,7 +81,7 @@ double gap_rate(Lammps &L)
 Eigen::Vector3d friction_on(Lammps &L, int tag)
 {
   int dim;
-  double **ff = static_cast<double **>(L.lmp->force->pair->extract("ffriction", dim));
+  double **ff = static_cast<double **>(L.fix("move")->extract("friction_force", dim));
   const int i = L.local(tag);
   return ff ? Eigen::Vector3d(ff[i][0], ff[i][1], ff[i][2]) : Eigen::Vector3d::Zero();
 }
@@ -100,17 +101,17 @@ TEST(Friction, StickHoldsTheContactPoint)
   Lammps L;
   crossed_rods(L, "stick.data", c);
   auto *move = L.fix("move");
-  EXPECT_EQ(move->compute_vector(4), 1.0);    // sticking
-  EXPECT_EQ(move->compute_vector(5), 0.0);    // sliding
-  EXPECT_EQ(move->compute_vector(6), 1.0);    // one active-set pass
-  EXPECT_LT(move->compute_vector(7), 1e-13);
-  EXPECT_EQ(move->compute_vector(8), 1.0);    // one cluster
-  EXPECT_EQ(move->compute_vector(9), 2.0);    // of two segments
+  EXPECT_EQ(output(move, FixFiberInertialess::STICKING), 1.0);    // sticking
+  EXPECT_EQ(output(move, FixFiberInertialess::SLIDING), 0.0);    // sliding
+  EXPECT_EQ(output(move, FixFiberInertialess::PASSES), 1.0);    // one active-set pass
+  EXPECT_LT(output(move, FixFiberInertialess::CLUSTER_RESIDUAL), 1e-13);
+  EXPECT_EQ(output(move, FixFiberInertialess::CLUSTERS), 1.0);    // one cluster
+  EXPECT_EQ(output(move, FixFiberInertialess::LARGEST_CLUSTER), 2.0);    // of two segments
   EXPECT_LT(slip(L).norm(), 1e-13 * free_slip);
   // output 12: the change of the gap in one step, |hdot| dt
   const double hdt = std::fabs(gap_rate(L)) * L.lmp->update->dt;
   EXPECT_GT(hdt, 0.0);
-  EXPECT_NEAR(move->compute_vector(11), hdt, 1e-12 * hdt + 1e-300);
+  EXPECT_NEAR(output(move, FixFiberInertialess::GAP_CHANGE), hdt, 1e-12 * hdt + 1e-300);
   // the friction pair is equal and opposite, tangential, inside the disc
   const Eigen::Vector3d f1 = friction_on(L, 1), f2 = friction_on(L, 2);
   EXPECT_LT((f1 + f2).norm(), 1e-15);
@@ -139,9 +140,9 @@ TEST(Friction, FrictionCutoffLimitsTheFrictionRange)
   pressed(L0, "range0.data", "pair_style fiber/friction", "");
   pressed(Ld, "ranged.data", "pair_style fiber/friction", "5.0");
   pressed(Ln, "rangen.data", "pair_style fiber/friction friction_cutoff 0.02", "5.0");
-  EXPECT_EQ(Ld.fix("move")->compute_vector(4), 1.0);
+  EXPECT_EQ(output(Ld.fix("move"), FixFiberInertialess::STICKING), 1.0);
   EXPECT_LT(slip(Ld).norm(), 1e-13 * slip(L0).norm());
-  EXPECT_EQ(Ln.fix("move")->compute_vector(4) + Ln.fix("move")->compute_vector(5), 0.0);
+  EXPECT_EQ(output(Ln.fix("move"), FixFiberInertialess::STICKING) + output(Ln.fix("move"), FixFiberInertialess::SLIDING), 0.0);
   for (int tag : {1, 2})
     for (int k = 0; k < 3; k++) EXPECT_EQ(Ln.lmp->atom->v[Ln.local(tag)][k], L0.lmp->atom->v[L0.local(tag)][k]);
 }
@@ -189,9 +190,9 @@ TEST(Friction, SlipAtTheCoulombBound)
   Lammps L;
   crossed_rods(L, "slip.data", c);
   auto *move = L.fix("move");
-  EXPECT_EQ(move->compute_vector(4), 0.0);
-  EXPECT_EQ(move->compute_vector(5), 1.0);
-  EXPECT_EQ(move->compute_vector(6), 2.0);    // stick, then release
+  EXPECT_EQ(output(move, FixFiberInertialess::STICKING), 0.0);
+  EXPECT_EQ(output(move, FixFiberInertialess::SLIDING), 1.0);
+  EXPECT_EQ(output(move, FixFiberInertialess::PASSES), 2.0);    // stick, then release
   EXPECT_EQ(friction_on(L, 2).norm(), 0.0);
   for (int tag : {1, 2})
     for (int k = 0; k < 3; k++) {
@@ -206,7 +207,7 @@ TEST(Friction, SlipAtTheCoulombBound)
   const Eigen::Vector3d fk = friction_on(Lk, 2);
   EXPECT_NEAR(fk.norm(), std::stod(std::to_string(muk)) * fn, 1e-12);
   EXPECT_LT(fk.dot(slip(Lk)), 0.0);
-  EXPECT_EQ(Lk.fix("move")->compute_vector(5), 1.0);
+  EXPECT_EQ(output(Lk.fix("move"), FixFiberInertialess::SLIDING), 1.0);
 }
 
 TEST(Friction, ContactThroughAShearedBoundary)
@@ -242,7 +243,7 @@ TEST(Friction, ContactThroughAShearedBoundary)
     for (int k = 1; k < 3; k++) EXPECT_NEAR(atom_a->v[ia][k], atom_b->v[ib][k], 1e-10) << tag;
     for (int k = 0; k < 3; k++) EXPECT_NEAR(atom_a->omega[ia][k], atom_b->omega[ib][k], 1e-10) << tag;
   }
-  EXPECT_EQ(B.fix("move")->compute_vector(4), 1.0);
+  EXPECT_EQ(output(B.fix("move"), FixFiberInertialess::STICKING), 1.0);
   // the sticking holds at the image: zero slip with the image's velocity
   const Eigen::Vector3d S(dom->xz, 0.0, dom->zprd);
   EXPECT_LT(slip(B, S, Eigen::Vector3d(dom->h_rate[4], 0, 0)).norm(), 1e-12);
@@ -301,8 +302,8 @@ TEST(Friction, ZeroStaticFrictionIsFrictionlessExactly)
   rod_suspension(L1, "zero1.data", "pair_coeff * * scaled 900 20 0\npair_coeff 1 1 scaled 900 20 5", 2000, false, 2);
   EXPECT_GT(L0.lmp->force->pair->pvector[0], 0.0);    // rods in contact
   int dim;
-  ASSERT_NE(L1.lmp->force->pair->extract("ffriction", dim), nullptr);
-  EXPECT_EQ(L1.fix("move")->compute_vector(8), 0.0);    // no clusters
+  ASSERT_TRUE(static_cast<LAMMPS_NS::PairFiberFriction *>(L1.lmp->force->pair)->records_contacts());
+  EXPECT_EQ(output(L1.fix("move"), FixFiberInertialess::CLUSTERS), 0.0);    // no clusters
   auto *a0 = L0.lmp->atom, *a1 = L1.lmp->atom;
   for (int tag = 1; tag <= 40; tag++)
     for (int k = 0; k < 3; k++) EXPECT_EQ(a0->x[L0.local(tag)][k], a1->x[L1.local(tag)][k]);
@@ -320,10 +321,10 @@ TEST(Friction, ResultDoesNotDependOnTheNumbering)
   rod_suspension(A, "num_a.data", coeff, 2000, false, 1, wide);
   rod_suspension(B, "num_b.data", coeff, 2000, true, 1, wide);
   auto *move = A.fix("move");
-  std::printf("[ numbering ] sticking %g sliding %g clusters %g\n", move->compute_vector(4), move->compute_vector(5),
-              move->compute_vector(8));
-  EXPECT_GT(move->compute_vector(4), 0.0);
-  EXPECT_EQ(move->compute_vector(4), B.fix("move")->compute_vector(4));
+  std::printf("[ numbering ] sticking %g sliding %g clusters %g\n", output(move, FixFiberInertialess::STICKING), output(move, FixFiberInertialess::SLIDING),
+              output(move, FixFiberInertialess::CLUSTERS));
+  EXPECT_GT(output(move, FixFiberInertialess::STICKING), 0.0);
+  EXPECT_EQ(output(move, FixFiberInertialess::STICKING), output(B.fix("move"), FixFiberInertialess::STICKING));
   double worst = 0.0;
   for (int tag = 1; tag <= 40; tag++)
     for (int k = 0; k < 3; k++)
@@ -356,8 +357,8 @@ TEST(Friction, JointedFibersInAClusterSlideAsTheChainSolveAndStick)
   Lammps L0, Ls, Lk;
   crossed_fibers(L0, "xf0.data", "");
   crossed_fibers(Ls, "xfs.data", "1e-9");
-  EXPECT_EQ(Ls.fix("move")->compute_vector(5), 1.0);    // sliding
-  EXPECT_EQ(Ls.fix("move")->compute_vector(9), 10.0);   // one cluster of both fibers
+  EXPECT_EQ(output(Ls.fix("move"), FixFiberInertialess::SLIDING), 1.0);    // sliding
+  EXPECT_EQ(output(Ls.fix("move"), FixFiberInertialess::LARGEST_CLUSTER), 10.0);   // one cluster of both fibers
   double scale = 0.0, worst = 0.0;
   for (int tag = 1; tag <= 10; tag++)
     for (int k = 0; k < 3; k++) {
@@ -371,8 +372,8 @@ TEST(Friction, JointedFibersInAClusterSlideAsTheChainSolveAndStick)
   // while the joints stay closed in velocity (residual) and the fibers move
   crossed_fibers(Lk, "xfk.data", "10.0");
   auto *move = Lk.fix("move");
-  EXPECT_EQ(move->compute_vector(4), 1.0);
-  EXPECT_LT(move->compute_vector(7), 1e-12 * scale);
+  EXPECT_EQ(output(move, FixFiberInertialess::STICKING), 1.0);
+  EXPECT_LT(output(move, FixFiberInertialess::CLUSTER_RESIDUAL), 1e-12 * scale);
   auto *atom = Lk.lmp->atom;
   double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
   const int i = Lk.local(3), j = Lk.local(8);
@@ -399,8 +400,8 @@ TEST(Friction, RestartContinuesTheFrictionalRun)
   B.cmd("read_restart " + tmp("rsf.restart"));
   B.cmds("comm_modify cutoff 2.5\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v flip yes\n"
          "fix move all fiber/inertialess eta0 1.0 scheme ab2\nrun 1000");
-  EXPECT_GT(A.fix("move")->compute_vector(4), 0.0);    // sticking contacts at the end
-  EXPECT_EQ(A.fix("move")->compute_vector(4), B.fix("move")->compute_vector(4));
+  EXPECT_GT(output(A.fix("move"), FixFiberInertialess::STICKING), 0.0);    // sticking contacts at the end
+  EXPECT_EQ(output(A.fix("move"), FixFiberInertialess::STICKING), output(B.fix("move"), FixFiberInertialess::STICKING));
   double worst = 0.0;
   for (int tag = 1; tag <= 40; tag++)
     for (int k = 0; k < 3; k++)
@@ -443,7 +444,7 @@ TEST(Friction, TwoFibersShearedIntoContact)
           hmin = std::min(hmin, sc.d - 2 * b);
         }
       double **fc = static_cast<double **>(L.lmp->force->pair->extract("fcontact", dim));
-      double **ff = static_cast<double **>(L.lmp->force->pair->extract("ffriction", dim));
+      double **ff = static_cast<double **>(L.fix("move")->extract("friction_force", dim));
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (int i = 0; i < atom->nlocal; i++) {
         Eigen::Vector3d f(fc[i][0], fc[i][1], fc[i][2]);
@@ -474,12 +475,12 @@ TEST(Friction, RestartKeepsThePairSettings)
   crossed_rods(A, "rskeep.data", c);
   A.cmds("pair_style fiber/friction normal implicit implicit_rate 0.0 friction_cutoff 0.03\n"
          "pair_coeff * * 2.0 200.0 5.0\nrun 0\nwrite_restart " + tmp("rskeep.restart"));
-  EXPECT_EQ(A.fix("move")->compute_vector(10), 1.0);    // one implicit normal row
+  EXPECT_EQ(output(A.fix("move"), FixFiberInertialess::IMPLICIT_NORMALS), 1.0);    // one implicit normal row
   Lammps B;
   B.cmds("read_restart " + tmp("rskeep.restart") + "\ngroup one id 1\ngroup two id 2\nfix p1 one addforce 0 0 0.5\n"
          "fix p2 two addforce 0.1 0 -0.5\nfix move all fiber/inertialess eta0 1.0 scheme euler\nrun 0");
-  EXPECT_EQ(B.fix("move")->compute_vector(10), 1.0);
-  EXPECT_EQ(B.fix("move")->compute_vector(4), 1.0);    // and the contact sticks (inside friction_cutoff)
+  EXPECT_EQ(output(B.fix("move"), FixFiberInertialess::IMPLICIT_NORMALS), 1.0);
+  EXPECT_EQ(output(B.fix("move"), FixFiberInertialess::STICKING), 1.0);    // and the contact sticks (inside friction_cutoff)
   for (int tag : {1, 2})
     for (int k = 0; k < 3; k++) EXPECT_NEAR(A.lmp->atom->v[A.local(tag)][k], B.lmp->atom->v[B.local(tag)][k], 1e-14);
 }

@@ -82,8 +82,8 @@ TEST(Inertialess, SegmentInZeroFlowStaysPut)
   L.cmd("run 500");
   EXPECT_EQ(Eigen::Vector3d(L.lmp->atom->x[i]), x0);
   EXPECT_EQ(Eigen::Vector4d(quat[i][0], quat[i][1], quat[i][2], quat[i][3]), q0);
-  EXPECT_EQ(L.fix("move")->compute_vector(0), 0.0);
-  EXPECT_EQ(L.fix("move")->compute_vector(2), 0.0);
+  EXPECT_EQ(output(L.fix("move"), FixFiberInertialess::REL_SPEED), 0.0);
+  EXPECT_EQ(output(L.fix("move"), FixFiberInertialess::SPIN), 0.0);
 }
 
 TEST(Inertialess, AddforceGivesMobilityTimesForce)

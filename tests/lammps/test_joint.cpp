@@ -123,9 +123,9 @@ TEST(Joint, ShapesStayPutInZeroFlow)
     for (int t = 1; t <= 5; t++) x0.push_back(Eigen::Vector3d(atom->x[L.local(t)]));
     L.cmd("run 1000");
     for (int t = 1; t <= 5; t++) EXPECT_LT((Eigen::Vector3d(atom->x[L.local(t)]) - x0[t - 1]).norm(), 1e-12);
-    EXPECT_LT(L.fix("joint")->compute_vector(0), 1e-12);    // mean |theta - theta_eq|
-    EXPECT_LT(L.fix("joint")->compute_vector(1), 1e-12);
-    EXPECT_EQ(L.fix("joint")->compute_vector(4), 4.0);
+    EXPECT_LT(output(L.fix("joint"), FixFiberJoint::MEAN_BEND), 1e-12);    // mean |theta - theta_eq|
+    EXPECT_LT(output(L.fix("joint"), FixFiberJoint::MEAN_TWIST), 1e-12);
+    EXPECT_EQ(output(L.fix("joint"), FixFiberJoint::JOINTS), 4.0);
   }
 }
 
@@ -154,9 +154,9 @@ TEST(Joint, HingesRelaxAtTheirRates)
                    std::string("fiber/joint kappa ") + std::to_string(kb) + " shape 0 0 hinges " + mode, "euler", dt, false);
       const int steps = static_cast<int>(std::lround(1.0 / (lam * dt)));    // one relaxation time
       L.cmd("run 0");
-      const double d0 = twist ? L.fix("joint")->compute_vector(1) : L.fix("joint")->compute_vector(0);
+      const double d0 = twist ? output(L.fix("joint"), FixFiberJoint::MEAN_TWIST) : output(L.fix("joint"), FixFiberJoint::MEAN_BEND);
       L.cmd("run " + std::to_string(steps));
-      const double d1 = twist ? L.fix("joint")->compute_vector(1) : L.fix("joint")->compute_vector(0);
+      const double d1 = twist ? output(L.fix("joint"), FixFiberJoint::MEAN_TWIST) : output(L.fix("joint"), FixFiberJoint::MEAN_BEND);
       const double rate = std::log(d0 / d1) / (steps * dt);
       std::printf("[ relax ] %-8s %-5s  rate %.6e  exact %.6e  rel.err %+.2e\n", mode, twist ? "twist" : "bend", rate, lam,
                   rate / lam - 1);
@@ -173,7 +173,7 @@ TEST(Joint, GapStaysClosedOverThousandStrainUnits)
                "fiber/joint seff 0.05", "euler", 0.01, true);
   L.cmd("run 100000");
   // gap before the projection of the last step, and after it (data positions)
-  EXPECT_LT(L.fix("joint")->compute_vector(2), 1e-8 * 10.0);
+  EXPECT_LT(output(L.fix("joint"), FixFiberJoint::GAP), 1e-8 * 10.0);
   auto *atom = L.lmp->atom;
   double **q = LAMMPS_NS::AtomVecFiberSeg::quat_of(atom);
   double worst = 0;
@@ -184,7 +184,7 @@ TEST(Joint, GapStaysClosedOverThousandStrainUnits)
     worst = std::max(worst, g.norm());
   }
   std::printf("[ drift ] 1000 strain units: gap before projection %.2e, after step %.2e (L = 10)\n",
-              L.fix("joint")->compute_vector(2), worst);
+              output(L.fix("joint"), FixFiberJoint::GAP), worst);
   EXPECT_LT(worst, 1e-8 * 10.0);
 }
 
@@ -244,8 +244,8 @@ TEST(Joint, RestartWithJointsAndShapesContinues)
   }
   // the rest shape came through the restart, so the fibers did not relax
   // toward their deformed state: same hinge deviations
-  EXPECT_NEAR(A.fix("joint")->compute_vector(0), B.fix("joint")->compute_vector(0), 1e-12);
-  EXPECT_GT(A.fix("joint")->compute_vector(0), 0.0);
+  EXPECT_NEAR(output(A.fix("joint"), FixFiberJoint::MEAN_BEND), output(B.fix("joint"), FixFiberJoint::MEAN_BEND), 1e-12);
+  EXPECT_GT(output(A.fix("joint"), FixFiberJoint::MEAN_BEND), 0.0);
 }
 
 TEST(Joint, RestShapeSurvivesWriteData)
@@ -254,7 +254,7 @@ TEST(Joint, RestShapeSurvivesWriteData)
   Lammps A;
   setup_fibers(A, tmp("wd.data"), 30.0, fibers, "fiber/joint seff 0.05", "euler", 0.005, true);
   A.cmd("run 400");    // deformed by the flow now
-  const double dev = A.fix("joint")->compute_vector(0);
+  const double dev = output(A.fix("joint"), FixFiberJoint::MEAN_BEND);
   A.cmd("write_data " + tmp("wd_out.data"));
   Lammps B;
   B.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp("wd_out.data") +
@@ -262,7 +262,7 @@ TEST(Joint, RestShapeSurvivesWriteData)
          "fix joint all fiber/joint kappa 1.0\nrun 0");
   // the deviation from the rest shape is that of the run, not zero
   EXPECT_GT(dev, 1e-6);
-  EXPECT_NEAR(B.fix("joint")->compute_vector(0), dev, 1e-9 * dev + 1e-14);
+  EXPECT_NEAR(output(B.fix("joint"), FixFiberJoint::MEAN_BEND), dev, 1e-9 * dev + 1e-14);
 }
 
 TEST(Joint, StableOverTheStiffnessRange)
@@ -282,7 +282,7 @@ TEST(Joint, StableOverTheStiffnessRange)
         L.cmd("run 2000");
         auto *c = L.compute("sig");
         c->compute_vector();
-        const double gap = L.fix("joint")->compute_vector(2), psi = L.fix("joint")->compute_vector(5);
+        const double gap = output(L.fix("joint"), FixFiberJoint::GAP), psi = output(L.fix("joint"), FixFiberJoint::HINGE_PSI);
         EXPECT_TRUE(std::isfinite(c->vector[6]) && std::isfinite(psi)) << S << " " << n;
         // the velocity-level joints drift by O(dt^2 |omega|^2 l) per step before
         // the projection closes them (|omega| ~ gdot here): bounded, no growth

@@ -151,8 +151,8 @@ def write_data(d, atoms):
     return path
 
 
-def expect_error(res, name, script, expected, d, env=None):
-    rc, log = run_lmp(script, d, env=env, timeout=60)
+def expect_error(res, name, script, expected, d, env=None, nprocs=1):
+    rc, log = run_lmp(script, d, env=env, timeout=60, nprocs=nprocs)
     ok = rc is not None and rc != 0 and "ERROR" in log and expected in log
     res.check(ok, "error: " + name, "rc=%s, wanted %r in:\n%s" % (rc, expected, log[-800:]))
 
@@ -186,9 +186,19 @@ def main():
         expect_error(res, name, JHEAD.format(data=data) + run, expected, d)
     expect_error(res, "newton bond off", JHEAD.format(data=good).replace("bond_style zero", "newton on off\nbond_style zero")
                  + run, "needs newton_bond on", d)
-    expect_error(res, "communication cutoff shorter than the fiber",
-                 JHEAD.format(data=good).replace("comm_modify cutoff 12", "comm_modify cutoff 3") + run,
-                 "communication cutoff 3 is shorter than the longest fiber (6)", d)
+    # each fiber is solved by the rank of its middle segment: one rank needs
+    # no ghosts of it, more ranks need the reach of the fiber from its middle
+    # (4 for five segments of length 2), raised by the fix unless set
+    five = chain_data(d, [1] * 5, [(k, k + 1) for k in range(1, 5)], name="d7")
+    rc, log = run_lmp(JHEAD.format(data=five).replace("comm_modify cutoff 12", "comm_modify cutoff 1") + run, d)
+    res.check(rc == 0 and "Loop time" in log, "one rank: a fiber needs no ghost cutoff", log[-800:])
+    expect_error(res, "communication cutoff shorter than half the fiber on 2 ranks",
+                 JHEAD.format(data=five).replace("comm_modify cutoff 12", "comm_modify cutoff 1.5") + run,
+                 "communication cutoff 1.5 is shorter than the reach of the longest fiber from its middle segment (4)",
+                 d, nprocs=2)
+    rc, log = run_lmp(JHEAD.format(data=five).replace("comm_modify cutoff 12\n", "") + run, d, nprocs=2)
+    res.check(rc == 0 and "communication cutoff set to 4.04" in log and "Loop time" in log,
+              "2 ranks: the cutoff is raised to the reach of the fiber", log[-800:])
 
     # ways to get the styles
     data = write_data(d, GOOD_ATOM)

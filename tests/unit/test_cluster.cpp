@@ -214,9 +214,9 @@ TEST(Cluster, JointAcrossAShearedBoundary)
   EXPECT_GT((r0.Fc[2] - r2.Fc[2]).norm(), 1.0);
 }
 
-TEST(Cluster, LongChainTakesTheSparsePathAndMatchesTheChainSolve)
+TEST(Cluster, LongChainMatchesTheChainSolve)
 {
-  // 40 segments with implicit hinges: 234 rows, above the dense limit
+  // 40 segments with implicit hinges: 234 joint rows in one chain
   const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
   const AmbientFlow flow = ambient_flow(h, hr, z, z);
   std::vector<ChainLink> links;
@@ -240,7 +240,6 @@ TEST(Cluster, LongChainTakesTheSparsePathAndMatchesTheChainSolve)
     cj[k].b = k + 1;
     set_hinge(cj[k], links[k].q, links[k + 1].q, rest, 3.0, 2.0, true, 0.01);
   }
-  ASSERT_GT(6 * 39, ClusterSolver::COMP_DENSE_MAX);
   ClusterResult r;
   solve_cluster(flow, bodies, cj, {}, r);
   ChainSolver solver;

@@ -1,0 +1,490 @@
+/* ----------------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+------------------------------------------------------------------------- */
+
+#include "fiber_solve_exchange.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fiber_hinge.h"
+#include "fiber_quaternion.h"
+#include "fix.h"
+#include "fix_fiber_joint.h"
+#include "fmt/format.h"
+#include "memory.h"
+#include "pair_fiber_friction.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+using namespace LAMMPS_NS;
+using FiberNumerics::ChainLink;
+using FiberNumerics::ContactRecord;
+using FiberNumerics::VelocitySolve;
+
+namespace {
+double seconds()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+Eigen::Vector3d vec(const double *v)
+{
+  return {v[0], v[1], v[2]};
+}
+}    // namespace
+
+FiberSolveExchange::FiberSolveExchange(LAMMPS *lmp, Fix *fix) :
+    Pointers(lmp), result(nullptr), friction(nullptr), owner(fix), joint(nullptr), pair(nullptr), nmax(0),
+    forward_projection(false), ghost_dx(nullptr)
+{
+  for (double &v : virial) v = 0.0;
+  wall[0] = wall[1] = 0.0;
+}
+
+FiberSolveExchange::~FiberSolveExchange()
+{
+  memory->destroy(result);
+  memory->destroy(friction);
+  memory->destroy(ghost_dx);
+}
+
+void FiberSolveExchange::connect(FixFiberJoint *j, PairFiberFriction *p)
+{
+  joint = j;
+  pair = p;
+}
+
+/* per-atom buffers; ghost slots stay zero between solves (only the copies a
+   solve writes are non-zero, and they are reset at the next one) */
+
+void FiberSolveExchange::grow()
+{
+  if (atom->nmax <= nmax) return;
+  memory->grow(result, atom->nmax, 9, "fiber/inertialess:result");
+  memory->grow(friction, atom->nmax, 4, "fiber/inertialess:friction");
+  memory->grow(ghost_dx, atom->nmax, 3, "fiber/inertialess:ghost_dx");
+  for (int i = nmax; i < atom->nmax; i++) {
+    for (int k = 0; k < 9; k++) result[i][k] = 0.0;
+    for (int k = 0; k < 4; k++) friction[i][k] = 0.0;
+  }
+  nmax = atom->nmax;
+}
+
+template <class T> void FiberSolveExchange::allgather(const std::vector<T> &in, std::vector<T> &out)
+{
+  const int nprocs = comm->nprocs;
+  int n = static_cast<int>(in.size() * sizeof(T));
+  counts.resize(nprocs);
+  displs.resize(nprocs);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    displs[p] = total;
+    total += counts[p];
+  }
+  out.resize(total / sizeof(T));
+  MPI_Allgatherv(in.data(), n, MPI_BYTE, out.data(), counts.data(), displs.data(), MPI_BYTE, world);
+}
+
+int FiberSolveExchange::find(int s)
+{
+  while (parent[s] != s) s = parent[s] = parent[parent[s]];
+  return s;
+}
+
+/* ----------------------------------------------------------------------
+   2. contact records of all ranks in one order; clustered fibers
+------------------------------------------------------------------------- */
+
+bool FiberSolveExchange::gather_records()
+{
+  for (const std::int64_t m : slot_fiber) fiber_slot[m] = -1;
+  slot_fiber.clear();
+  parent.clear();
+  std::fill(clustered.begin(), clustered.end(), 0);
+  records.clear();
+  order.clear();
+  if (!pair || !pair->records_contacts()) return false;
+  allgather(pair->contact_records(), records);
+  const int nrec = static_cast<int>(records.size());
+  order.resize(nrec);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [this](int u, int v) {
+    const ContactRecord &a = records[u], &b = records[v];
+    if (a.tag_a != b.tag_a) return a.tag_a < b.tag_a;
+    if (a.tag_b != b.tag_b) return a.tag_b < b.tag_b;
+    for (int k = 0; k < 3; k++)
+      if (a.dx[k] != b.dx[k]) return a.dx[k] < b.dx[k];
+    return false;
+  });
+  auto slot = [this](std::int64_t m) {
+    if (m <= 0)
+      error->all(FLERR, "Pair fiber/friction: friction and implicit normal rows need a fiber ID (molecule) > 0 on "
+                        "every segment: fibers are the bodies of the friction clusters");
+    if (static_cast<size_t>(m) >= fiber_slot.size()) {
+      fiber_slot.resize(m + 1, -1);
+      clustered.resize(m + 1, 0);
+    }
+    if (fiber_slot[m] < 0) {
+      fiber_slot[m] = static_cast<int>(slot_fiber.size());
+      parent.push_back(fiber_slot[m]);
+      slot_fiber.push_back(m);
+      clustered[m] = 1;
+    }
+    return fiber_slot[m];
+  };
+  for (const int r : order) {
+    const int a = find(slot(records[r].fiber_a)), b = find(slot(records[r].fiber_b));
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  return nrec > 0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FiberSolveExchange::fill_link(VelocitySolve &solve, ChainLink &L, int i, const Eigen::Vector3d &x) const
+{
+  const double *q = a.quat[i];
+  L.x = x;
+  L.q = Eigen::Quaterniond(q[0], q[1], q[2], q[3]);
+  L.p = FiberNumerics::quat_axis(q);
+  L.l = a.halflen[i];
+  L.m = solve.mobility.of(a.radius[i], a.halflen[i]);
+  L.F = vec(a.f[i]);
+  L.T = vec(a.torque[i]);
+}
+
+/* ----------------------------------------------------------------------
+   3. this rank's fibers (fix fiber/joint's list): unwrapped, projected at
+   the end of a step; unclustered ones become chains of the solve, clustered
+   ones segments to gather. Returns the largest joint gap before projection.
+------------------------------------------------------------------------- */
+
+double FiberSolveExchange::add_local_chains(VelocitySolve &solve, bool project)
+{
+  mine.clear();
+  if (!joint) return 0.0;
+  const FiberNumerics::FiberChainList &L = joint->chains();
+  double **x = a.x, **rest = a.rest;
+  const double *h = domain->h;
+  const int nlocal = atom->nlocal;
+  double max_gap = 0.0;
+  for (int c = 0; c < L.size(); c++) {
+    const int e0 = L.first[c], n = L.length(c);
+    links.resize(n);
+    dx.resize(n);
+    for (int s = 0; s < n; s++)
+      fill_link(solve, links[s], L.atom[e0 + s], vec(x[L.atom[e0 + s]]) + FiberNumerics::lattice_vector(h, L.image[e0 + s]));
+    for (int s = 0; s + 1 < n; s++) {
+      const ChainLink &a = links[s], &b = links[s + 1];
+      max_gap = std::max(max_gap, ((a.x + a.l * a.p) - (b.x - b.l * b.p)).norm());
+    }
+    if (project) {
+      FiberNumerics::project_chain(links.data(), n, dx.data());
+      for (int s = 0; s < n; s++) {
+        const int i = L.atom[e0 + s];
+        links[s].x += dx[s];
+        for (int k = 0; k < 3; k++) result[i][6 + k] += dx[s][k];
+      }
+    }
+    if (fiber_clustered(L.fiber[c])) {
+      for (int s = 0; s < n; s++) {
+        const int i = L.atom[e0 + s];
+        const ChainLink &K = links[s];
+        Segment g;
+        g.tag = atom->tag[i];
+        g.fiber = L.fiber[c];
+        g.head = L.head[c];
+        g.position = s;
+        g.length = n;
+        for (int k = 0; k < 3; k++) {
+          g.x[k] = K.x[k];
+          g.F[k] = K.F[k];
+          g.T[k] = K.T[k];
+        }
+        g.q[0] = K.q.w(), g.q[1] = K.q.x(), g.q[2] = K.q.y(), g.q[3] = K.q.z();
+        g.l = K.l;
+        g.radius = a.radius[i];
+        for (int k = 0; k < 4; k++) g.rest[k] = rest[i][k];
+        g.kb = L.kb[e0 + s];
+        g.kt = L.kt[e0 + s];
+        mine.push_back(g);
+      }
+      continue;
+    }
+    const int b0 = solve.add_chain(n, e0);
+    chain_fiber.push_back(L.fiber[c]);
+    for (int s = 0; s < n; s++) {
+      solve.body(b0 + s) = links[s];
+      if (s + 1 < n) solve.joint(b0 + s) = {FiberNumerics::to_eigen(rest[L.atom[e0 + s + 1]]), L.kb[e0 + s], L.kt[e0 + s]};
+    }
+  }
+  return max_gap;
+}
+
+/* ----------------------------------------------------------------------
+   3b. clustered fibers of all ranks, and the unjointed segments of
+   clustered fibers, in the order of their first tags
+------------------------------------------------------------------------- */
+
+void FiberSolveExchange::gather_clustered(VelocitySolve &solve)
+{
+  const tagint *prev = a.prev, *next = a.next;
+  double **x = a.x;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!fiber_clustered(atom->molecule[i]) || (joint && (prev[i] || next[i]))) continue;
+    Segment g;
+    ChainLink K;
+    fill_link(solve, K, i, vec(x[i]));
+    g.tag = g.head = atom->tag[i];
+    g.fiber = atom->molecule[i];
+    g.position = 0;
+    g.length = 1;
+    for (int k = 0; k < 3; k++) {
+      g.x[k] = K.x[k];
+      g.F[k] = K.F[k];
+      g.T[k] = K.T[k];
+    }
+    g.q[0] = K.q.w(), g.q[1] = K.q.x(), g.q[2] = K.q.y(), g.q[3] = K.q.z();
+    g.l = K.l;
+    g.radius = a.radius[i];
+    for (double &r : g.rest) r = 0.0;
+    g.kb = g.kt = 0.0;
+    mine.push_back(g);
+  }
+  allgather(mine, gathered);
+  block_order.clear();
+  for (int k = 0; k < static_cast<int>(gathered.size()); k++)
+    if (gathered[k].position == 0) block_order.push_back(k);
+  std::sort(block_order.begin(), block_order.end(), [this](int u, int v) { return gathered[u].head < gathered[v].head; });
+  cluster_body.clear();
+  for (const int k0 : block_order) {
+    const int n = gathered[k0].length;
+    const int b0 = solve.add_chain(n, -1);
+    chain_fiber.push_back(gathered[k0].fiber);
+    for (int s = 0; s < n; s++) {
+      const Segment &g = gathered[k0 + s];
+      ChainLink &L = solve.body(b0 + s);
+      L.x = vec(g.x);
+      L.q = Eigen::Quaterniond(g.q[0], g.q[1], g.q[2], g.q[3]);
+      L.p = FiberNumerics::quat_axis(g.q);
+      L.l = g.l;
+      L.m = solve.mobility.of(g.radius, g.l);
+      L.F = vec(g.F);
+      L.T = vec(g.T);
+      if (s + 1 < n) solve.joint(b0 + s) = {FiberNumerics::to_eigen(gathered[k0 + s + 1].rest), g.kb, g.kt};
+      cluster_body.emplace_back(g.tag, b0 + s);
+    }
+  }
+  std::sort(cluster_body.begin(), cluster_body.end());
+}
+
+/* contacts with their Lees-Edwards image velocities Gamma S */
+
+void FiberSolveExchange::add_contacts(VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow)
+{
+  auto body_of = [this](std::int64_t tag) {
+    const auto it = std::lower_bound(cluster_body.begin(), cluster_body.end(), std::make_pair(tag, -1));
+    if (it == cluster_body.end() || it->first != tag)
+      error->one(FLERR, fmt::format("Pair fiber/friction: segment {} of a friction contact is not in the "
+                                    "gathered cluster (inconsistent fiber data)", tag));
+    return it->second;
+  };
+  for (const int r : order) {
+    const ContactRecord &R = records[r];
+    FiberNumerics::ClusterContact C;
+    C.a = body_of(R.tag_a);
+    C.b = body_of(R.tag_b);
+    C.ra = vec(R.ra);
+    C.rb = vec(R.rb);
+    C.n = vec(R.n);
+    C.fn = R.fn;
+    C.mu_s = R.mu_s;
+    C.mu_k = R.mu_k;
+    C.compliance = R.compliance;
+    const Eigen::Vector3d S = FiberNumerics::lattice_shift(domain->h, domain->h_inv, domain->periodicity,
+                                                           solve.body(C.a).x + vec(R.dx) - solve.body(C.b).x);
+    C.image_velocity = flow.Gamma * S;
+    solve.add_contact(C);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   5. results to the owners: chains of this rank through their copies,
+   clusters (solved on every rank) straight to the owned segments
+------------------------------------------------------------------------- */
+
+void FiberSolveExchange::scatter(const VelocitySolve &solve)
+{
+  const int nlocal = atom->nlocal;
+  int b = 0;
+  if (joint) {
+    const FiberNumerics::FiberChainList &L = joint->chains();
+    for (int c = 0; c < L.size(); c++) {
+      if (fiber_clustered(L.fiber[c])) continue;
+      for (int e = L.first[c]; e < L.first[c + 1]; e++, b++) {
+        const int i = L.atom[e];
+        const Eigen::Vector3d &F = solve.force(b), &T = solve.torque(b);
+        for (int k = 0; k < 3; k++) {
+          result[i][k] += F[k];
+          result[i][3 + k] += T[k];
+        }
+      }
+    }
+  }
+  for (const auto &tb : cluster_body) {
+    const int m = atom->map(tb.first);
+    if (m < 0 || m >= nlocal) continue;
+    const Eigen::Vector3d &F = solve.force(tb.second), &T = solve.torque(tb.second);
+    for (int k = 0; k < 3; k++) {
+      result[m][k] = F[k];
+      result[m][3 + k] = T[k];
+    }
+  }
+  // contact forces of the solve: friction and the change of implicit normal
+  // forces, for the contact stress (MODEL.md 5.4 c) and per atom
+  for (double &v : virial) v = 0.0;
+  for (int i = 0; i < nlocal; i++) friction[i][0] = friction[i][1] = friction[i][2] = friction[i][3] = 0.0;
+  const bool rank0 = comm->me == 0;
+  for (int q = 0; q < solve.contact_count(); q++) {
+    const ContactRecord &R = records[order[q]];
+    const FiberNumerics::ContactState &st = solve.contact(q);
+    const Eigen::Vector3d fb = st.f + st.dfn * vec(R.n), d = vec(R.dx);
+    // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised
+    if (rank0) {
+      virial[0] += d[0] * fb[0];
+      virial[1] += d[1] * fb[1];
+      virial[2] += d[2] * fb[2];
+      virial[3] += 0.5 * (d[0] * fb[1] + d[1] * fb[0]);
+      virial[4] += 0.5 * (d[0] * fb[2] + d[2] * fb[0]);
+      virial[5] += 0.5 * (d[1] * fb[2] + d[2] * fb[1]);
+    }
+    const bool sticking = st.stick && R.mu_s > 0.0;
+    const int ma = atom->map(R.tag_a), mb = atom->map(R.tag_b);
+    if (ma >= 0 && ma < nlocal) {
+      for (int k = 0; k < 3; k++) friction[ma][k] -= fb[k];
+      friction[ma][3] += sticking;
+    }
+    if (mb >= 0 && mb < nlocal) {
+      for (int k = 0; k < 3; k++) friction[mb][k] += fb[k];
+      friction[mb][3] += sticking;
+    }
+  }
+  if (comm->nprocs > 1) comm->reverse_comm_fix(owner, COMM_REVERSE);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow, VelocitySolve::Stage stage,
+                             bool project)
+{
+  grow();
+  // owned slots; with more than one rank also the ghost slots, which the
+  // chains write and the reverse communication adds into (also into the
+  // intermediate images it passes on)
+  const int nzero = comm->nprocs > 1 ? atom->nlocal + atom->nghost : atom->nlocal;
+  for (int i = 0; i < nzero; i++)
+    for (int k = 0; k < 9; k++) result[i][k] = 0.0;
+
+  a = {atom->x, atom->f, atom->torque, AtomVecFiberSeg::quat_of(atom), AtomVecFiberSeg::rest_of(atom), atom->radius,
+       AtomVecFiberSeg::halflen_of(atom), AtomVecFiberSeg::prev_of(atom), AtomVecFiberSeg::next_of(atom)};
+  const double t0 = seconds();
+  // 1. ghosts carry their owners' total force and torque
+  if (comm->nprocs > 1 && joint) comm->forward_comm_fix(owner, COMM_FORWARD);
+  // 2-3.
+  const bool contacts = gather_records();
+  const FiberNumerics::FiberChainList *L = joint ? &joint->chains() : nullptr;
+  solve.begin(L ? L->version : 0, L ? static_cast<int>(L->atom.size()) : 0);
+  chain_fiber.clear();
+  const double gap = add_local_chains(solve, project);
+  if (contacts) {
+    gather_clustered(solve);
+    add_contacts(solve, flow);
+  } else
+    cluster_body.clear();
+  const double t1 = seconds();
+  // 4.
+  if (!solve.solve(flow, stage)) {
+    const int c = solve.stats().failed_chain;
+    error->one(FLERR, fmt::format("Fix fiber/inertialess: the constraint system of fiber {}{} is not positive "
+                                  "definite (degenerate segments?)", c >= 0 ? chain_fiber[c] : 0,
+                                  c >= 0 && solve.clustered(solve.chain_first_body(c)) ? " and its friction cluster" : ""));
+  }
+  const double t2 = seconds();
+  // 5.
+  scatter(solve);
+  const FiberNumerics::SolveStats &st = solve.stats();
+  if (joint) joint->record_solve(gap, st.joint_residual, st.hinge_psi, project);
+  const double t3 = seconds();
+  wall[0] += st.chain_seconds;
+  wall[1] += (t1 - t0) + (t2 - t1 - st.chain_seconds) + (t3 - t2);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FiberSolveExchange::project_ghosts()
+{
+  if (!joint) return;
+  forward_projection = true;
+  comm->forward_comm_fix(owner, 3);
+  forward_projection = false;
+}
+
+int FiberSolveExchange::pack_forward(int n, int *list, double *buf)
+{
+  double **f = atom->f, **torque = atom->torque;
+  int m = 0;
+  if (forward_projection) {
+    const int nlocal = atom->nlocal;
+    for (int i = 0; i < n; i++) {
+      const int j = list[i];
+      for (int k = 0; k < 3; k++) buf[m++] = j < nlocal ? result[j][6 + k] : ghost_dx[j][k];
+    }
+    return m;
+  }
+  for (int i = 0; i < n; i++) {
+    const int j = list[i];
+    for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
+    for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
+  }
+  return m;
+}
+
+void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
+{
+  double **f = atom->f, **torque = atom->torque;
+  int m = 0;
+  if (forward_projection) {
+    double **x = atom->x;
+    for (int i = first; i < first + n; i++)
+      for (int k = 0; k < 3; k++) {
+        ghost_dx[i][k] = buf[m++];
+        x[i][k] += ghost_dx[i][k];
+      }
+    return;
+  }
+  for (int i = first; i < first + n; i++) {
+    for (int k = 0; k < 3; k++) f[i][k] = buf[m++];
+    for (int k = 0; k < 3; k++) torque[i][k] = buf[m++];
+  }
+}
+
+int FiberSolveExchange::pack_reverse(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++)
+    for (int k = 0; k < 9; k++) buf[m++] = result[i][k];
+  return m;
+}
+
+void FiberSolveExchange::unpack_reverse(int n, int *list, double *buf)
+{
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 9; k++) result[list[i]][k] += buf[m++];
+}

@@ -1,0 +1,123 @@
+/* -*- c++ -*- -------------------------------------------------------------
+   FIBER package for LAMMPS.  SPDX-License-Identifier: GPL-2.0-only
+   Moves the velocity solve's data between the LAMMPS arrays and the
+   LAMMPS-free solve (fiber_velocity_solve.h), for fix fiber/inertialess.
+   One solve (MODEL.md 7.9 steps 3-5):
+     1. ghosts get the total force and torque of their owners (more than one
+        rank: a fiber is solved from copies of its segments);
+     2. the contact records of pair fiber/friction (static friction, implicit
+        normals) of all ranks are gathered and sorted by (tag, tag, image):
+        fibers linked by them form clusters (union-find over fiber IDs);
+     3. every fiber of fix fiber/joint's list (those whose middle segment
+        this rank owns) is unwrapped and, at the end of a step, projected
+        (7.3b); fibers outside clusters go to the solve as chains, those in
+        clusters are gathered on every rank, sorted by their first tag, with
+        the unjointed segments of clustered fibers;
+     4. the solve; every rank solves every cluster with the same data, so
+        the result does not depend on the number of ranks;
+     5. constraint forces, torques and projection displacements go to the
+        owners of the segments (reverse communication of the copies' values).
+------------------------------------------------------------------------- */
+
+#ifndef LMP_FIBER_SOLVE_EXCHANGE_H
+#define LMP_FIBER_SOLVE_EXCHANGE_H
+
+#include "pointers.h"
+#include "fiber_contact_record.h"
+#include "fiber_velocity_solve.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FiberSolveExchange : protected Pointers {
+ public:
+  FiberSolveExchange(class LAMMPS *, class Fix *owner);
+  ~FiberSolveExchange() override;
+  FiberSolveExchange(const FiberSolveExchange &) = delete;
+  FiberSolveExchange &operator=(const FiberSolveExchange &) = delete;
+
+  // the styles that supply rows (nullptr: none)
+  void connect(class FixFiberJoint *joint, class PairFiberFriction *pair);
+  // one velocity solve of the current configuration; project: close the
+  // joints first (end of a step)
+  void run(FiberNumerics::VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow,
+           FiberNumerics::VelocitySolve::Stage stage, bool project);
+
+  // after run(), per owned atom: constraint force 0-2, torque 3-5 and
+  // projection displacement 6-8
+  double **result;
+  // contact force of the solve on each owned atom (friction and the change
+  // of implicit normal forces) 0-2, sticking contacts 3; nullptr before the
+  // first solve with contact rows
+  double **friction;
+  double virial[6];    // friction part of the contact virial (rank 0 holds it all)
+  double wall[2];      // wall time of the chains (local fibers) and of the clusters (gather, solve)
+
+  // communication through the owner fix: forward = force and torque before
+  // a solve, or the projection of the owners to their ghosts after it;
+  // reverse = result
+  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = 9;
+  // after the owners applied result 6-8: ghosts move with their owners, so
+  // that everything after the solve sees one configuration
+  void project_ghosts();
+  int pack_forward(int n, int *list, double *buf);
+  void unpack_forward(int n, int first, double *buf);
+  int pack_reverse(int n, int first, double *buf);
+  void unpack_reverse(int n, int *list, double *buf);
+
+ private:
+  // one segment of a clustered fiber, as its fiber's rank sends it
+  struct Segment {
+    std::int64_t tag, fiber, head;    // head: tag of the fiber's first segment
+    int position, length;             // along the fiber
+    double x[3], q[4], l, radius, F[3], T[3];
+    double rest[4];                   // rest rotation of the joint before it
+    double kb, kt;                    // hinges of the joint after it
+  };
+  class Fix *owner;
+  class FixFiberJoint *joint;
+  class PairFiberFriction *pair;
+  int nmax;
+  bool forward_projection;    // what the forward communication carries
+  double **ghost_dx;          // projection received by ghosts (sent on to further images)
+  std::vector<std::int64_t> chain_fiber;    // fiber ID of each chain of the solve
+
+  std::vector<FiberNumerics::ContactRecord> records;
+  std::vector<int> order;
+  std::vector<int> fiber_slot, parent;
+  std::vector<std::int64_t> slot_fiber;
+  std::vector<char> clustered;    // per fiber ID
+  std::vector<Segment> mine, gathered;
+  std::vector<int> block_order;
+  std::vector<std::pair<std::int64_t, int>> cluster_body;    // (tag, body of the solve), sorted
+  std::vector<FiberNumerics::ChainLink> links;
+  std::vector<Eigen::Vector3d> dx;
+  std::vector<int> counts, displs;
+
+  void grow();
+  bool gather_records();
+  int find(int s);
+  bool fiber_clustered(std::int64_t m) const
+  {
+    return m > 0 && static_cast<size_t>(m) < clustered.size() && clustered[m];
+  }
+  // the per-atom arrays of this solve (the fiberseg accessors look them up
+  // by name: once per solve, not per segment)
+  struct Arrays {
+    double **x, **f, **torque, **quat, **rest;
+    double *radius, *halflen;
+    tagint *prev, *next;
+  } a;
+  void fill_link(FiberNumerics::VelocitySolve &solve, FiberNumerics::ChainLink &L, int i,
+                 const Eigen::Vector3d &x) const;
+  double add_local_chains(FiberNumerics::VelocitySolve &solve, bool project);
+  void gather_clustered(FiberNumerics::VelocitySolve &solve);
+  void add_contacts(FiberNumerics::VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow);
+  void scatter(const FiberNumerics::VelocitySolve &solve);
+  template <class T> void allgather(const std::vector<T> &in, std::vector<T> &out);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif

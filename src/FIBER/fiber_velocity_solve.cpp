@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: GPL-2.0-only
+#include "fiber_velocity_solve.h"
+
+#include "fiber_hinge.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace FiberNumerics {
+
+namespace {
+double seconds()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}    // namespace
+
+void VelocitySolve::begin(int layout_id, int keep_size)
+{
+  layout = layout_id;
+  bodies.clear();
+  joints.clear();
+  contacts.clear();
+  chain_first.clear();
+  chain_keep.clear();
+  chain_of_body.clear();
+  if (static_cast<int>(keep_ok.size()) < keep_size) {
+    keep_ok.resize(keep_size, 0);
+    keep_f3.resize(keep_size);
+    keep_l3.resize(keep_size);
+    keep_f6.resize(keep_size);
+    keep_l6.resize(keep_size);
+    keep_q.resize(keep_size);
+  }
+}
+
+int VelocitySolve::add_chain(int n, int keep_slot)
+{
+  const int first = static_cast<int>(bodies.size());
+  const int c = static_cast<int>(chain_first.size());
+  chain_first.push_back(first);
+  chain_keep.push_back(keep_slot);
+  bodies.resize(first + n);
+  joints.resize(first + n);
+  chain_of_body.resize(first + n, c);
+  return first;
+}
+
+int VelocitySolve::find(int c)
+{
+  while (chain_parent[c] != c) c = chain_parent[c] = chain_parent[chain_parent[c]];
+  return c;
+}
+
+/* chains linked by contacts (union-find); cluster_of_chain = the first
+   chain of its cluster, -1 for chains solved alone */
+
+void VelocitySolve::find_clusters()
+{
+  const int nch = chain_count();
+  chain_parent.resize(nch);
+  for (int c = 0; c < nch; c++) chain_parent[c] = c;
+  for (const ClusterContact &C : contacts) {
+    const int a = find(chain_of_body[C.a]), b = find(chain_of_body[C.b]);
+    if (a != b) chain_parent[std::max(a, b)] = std::min(a, b);
+  }
+  cluster_of_chain.assign(nch, -1);
+  for (const ClusterContact &C : contacts) {
+    cluster_of_chain[chain_of_body[C.a]] = 0;
+    cluster_of_chain[chain_of_body[C.b]] = 0;
+  }
+  for (int c = 0; c < nch; c++)
+    if (cluster_of_chain[c] >= 0) cluster_of_chain[c] = find(c);
+}
+
+/* one chain alone (MODEL.md 2.5, 7.2): full solve into its keep slot, or the
+   heun predictor's refinement of the kept factor */
+
+bool VelocitySolve::solve_chain(const AmbientFlow &flow, int c, Stage stage)
+{
+  const int first = chain_first[c], n = (c + 1 < chain_count() ? chain_first[c + 1] : body_count()) - first;
+  const int slot = chain_keep[c];
+  ChainKeep keep;
+  if (slot >= 0) keep = {&keep_f3[slot], &keep_l3[slot], &keep_f6[slot], &keep_l6[slot], &keep_q[slot]};
+  ChainDiagnostics d;
+  const bool reuse = stage == Stage::Predictor && slot >= 0 && keep_ok[slot] && kept_layout == layout &&
+      kept_hinges == hinges && kept_dt == dt;
+  if (reuse) chain_solver.refine(flow, &bodies[first], n, &joints[first], hinges, dt, &Fc[first], &Tc[first], d, keep);
+  else {
+    chain_solver.solve(flow, &bodies[first], n, &joints[first], hinges, dt, &Fc[first], &Tc[first], d,
+                       slot >= 0 ? &keep : nullptr);
+    if (slot >= 0) keep_ok[slot] = d.ok;
+  }
+  st.joint_gap = std::max(st.joint_gap, d.max_gap);
+  st.joint_residual = std::max(st.joint_residual, d.max_residual);
+  st.hinge_psi = std::max(st.hinge_psi, d.max_psi);
+  st.joints += d.njoints;
+  return d.ok;
+}
+
+/* the cluster whose first chain is c0: its chains' bodies and joints (with
+   their hinges), its contacts, one ClusterSolver call */
+
+bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1)
+{
+  const bool implicit = hinges == HingeMode::Implicit;
+  cbodies.clear();
+  cjoints.clear();
+  ccontacts.clear();
+  cbody_of.clear();
+  for (int k = k0; k < k1; k++) {
+    const int c = cluster_chains[k];
+    const int first = chain_first[c], n = (c + 1 < chain_count() ? chain_first[c + 1] : body_count()) - first;
+    const int base = static_cast<int>(cbodies.size());
+    for (int s = 0; s < n; s++) {
+      const ChainLink &L = bodies[first + s];
+      cbody_of.push_back(first + s);
+      cbodies.push_back({L.x, L.p, L.l, L.m, L.F, L.T});
+      if (s == 0) continue;
+      ClusterJoint J;
+      J.a = base + s - 1;
+      J.b = base + s;
+      const ChainJoint &K = joints[first + s - 1];
+      const ChainLink &A = bodies[first + s - 1];
+      set_hinge(J, A.q, L.q, K.rest, K.kb, K.kt, implicit, dt);
+      cjoints.push_back(J);
+      const Eigen::Vector3d gap = (A.x + A.l * A.p) - (L.x - L.l * L.p);
+      st.joint_gap = std::max(st.joint_gap, gap.norm());
+      st.hinge_psi = std::max(st.hinge_psi, hinge_deviation(A.q.conjugate() * L.q, K.rest).norm());
+      st.joints++;
+    }
+  }
+  // body index -> index in the cluster: bodies of one chain are consecutive
+  ccontact_of.clear();
+  for (int k = q0; k < q1; k++) {
+    const int q = cluster_contacts[k];
+    const ClusterContact &C = contacts[q];
+    ClusterContact L = C;
+    L.a = static_cast<int>(std::lower_bound(cbody_of.begin(), cbody_of.end(), C.a) - cbody_of.begin());
+    L.b = static_cast<int>(std::lower_bound(cbody_of.begin(), cbody_of.end(), C.b) - cbody_of.begin());
+    ccontacts.push_back(L);
+    ccontact_of.push_back(q);
+  }
+  cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult);
+  if (!cresult.ok) return false;
+  for (size_t k = 0; k < cbody_of.size(); k++) {
+    Fc[cbody_of[k]] = cresult.Fc[k];
+    Tc[cbody_of[k]] = cresult.Tc[k];
+  }
+  for (size_t k = 0; k < ccontact_of.size(); k++) {
+    const ContactState &s = cresult.contacts[k];
+    const ClusterContact &C = ccontacts[k];
+    states[ccontact_of[k]] = s;
+    if (C.mu_s > 0.0) (s.stick ? st.sticking : st.sliding)++;
+    if (C.compliance > 0.0) st.implicit_normals++;
+    st.gap_change = std::max(st.gap_change, std::fabs(s.hdot) * dt);
+  }
+  st.passes = std::max(st.passes, cresult.iterations);
+  st.cluster_residual = std::max(st.cluster_residual, cresult.residual);
+  st.joint_residual = std::max(st.joint_residual, cresult.residual);
+  st.largest_cluster = std::max(st.largest_cluster, static_cast<int>(cbodies.size()));
+  st.clusters++;
+  return true;
+}
+
+bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
+{
+  st = SolveStats();
+  const int nb = body_count(), nch = chain_count();
+  Fc.resize(nb);
+  Tc.resize(nb);
+  states.assign(contacts.size(), {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
+  const double t0 = seconds();
+  find_clusters();
+  cluster_chains.clear();
+  for (int c = 0; c < nch; c++) {
+    if (cluster_of_chain[c] >= 0) {
+      cluster_chains.push_back(c);
+      if (chain_keep[c] >= 0) keep_ok[chain_keep[c]] = 0;
+      continue;
+    }
+    if (!solve_chain(flow, c, stage)) {
+      st.ok = false;
+      st.failed_chain = c;
+      return false;
+    }
+  }
+  const double t1 = seconds();
+  st.chain_seconds = t1 - t0;
+  // chains and contacts grouped by cluster (its first chain), each group in
+  // its own order
+  auto root_of_contact = [this](int q) { return cluster_of_chain[chain_of_body[contacts[q].a]]; };
+  std::stable_sort(cluster_chains.begin(), cluster_chains.end(),
+                   [this](int u, int v) { return cluster_of_chain[u] < cluster_of_chain[v]; });
+  cluster_contacts.resize(contacts.size());
+  for (int q = 0; q < contact_count(); q++) cluster_contacts[q] = q;
+  std::stable_sort(cluster_contacts.begin(), cluster_contacts.end(),
+                   [&](int u, int v) { return root_of_contact(u) < root_of_contact(v); });
+  const int nk = static_cast<int>(cluster_chains.size()), nq = contact_count();
+  for (int k0 = 0, q0 = 0; k0 < nk;) {
+    const int root = cluster_of_chain[cluster_chains[k0]];
+    int k1 = k0, q1 = q0;
+    while (k1 < nk && cluster_of_chain[cluster_chains[k1]] == root) k1++;
+    while (q1 < nq && root_of_contact(cluster_contacts[q1]) == root) q1++;
+    if (!solve_cluster(flow, k0, k1, q0, q1)) {
+      st.ok = false;
+      st.failed_chain = root;
+      return false;
+    }
+    k0 = k1;
+    q0 = q1;
+  }
+  st.cluster_seconds = seconds() - t1;
+  if (stage == Stage::Full) {
+    kept_layout = layout;
+    kept_hinges = hinges;
+    kept_dt = dt;
+  }
+  return true;
+}
+
+}    // namespace FiberNumerics

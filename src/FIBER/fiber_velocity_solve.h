@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// The velocity solve of one time step (MODEL.md 2.4-2.7, 7.2, 7.5, 7.9 steps
+// 3-5): segments grouped into chains (fibers: consecutive segments joined by
+// ball joints with hinges; a free segment is a chain of one), contacts
+// between segments (static friction and implicit normal rows). The solve
+// owns the segment mobility and splits the rows into independent
+// components: a chain touched by no contact row is solved alone by its
+// block-tridiagonal factorisation; chains linked by contacts form a cluster
+// solved together (fiber_cluster.h). The results are the constraint forces
+// and torques on every segment (joints, hinges, friction, changes of
+// implicit normal forces); the caller turns them into velocities.
+//
+// Data flows one way: the caller fills the chains and contacts, solves,
+// reads the results. LAMMPS-free.
+#ifndef FIBER_VELOCITY_SOLVE_H
+#define FIBER_VELOCITY_SOLVE_H
+
+#include "fiber_chain.h"
+#include "fiber_cluster.h"
+#include "fiber_mobility.h"
+
+#include <vector>
+
+namespace FiberNumerics {
+
+struct SolveStats {
+  // joints (MODEL.md 2.5, 7.3): largest gap before the solve, largest
+  // residual of the solved rows (joints of clusters included), largest hinge
+  // deviation |psi|, number of joints
+  double joint_gap = 0.0, joint_residual = 0.0, hinge_psi = 0.0;
+  int joints = 0;
+  // contacts in the solve (7.5): sticking and sliding friction contacts,
+  // active-set passes (largest over the clusters), largest residual,
+  // clusters, bodies in the largest cluster, implicit normal rows, largest
+  // |dh/dt| dt over the contacts (the accuracy control of 7.1)
+  int sticking = 0, sliding = 0, passes = 0, clusters = 0, largest_cluster = 0, implicit_normals = 0;
+  double cluster_residual = 0.0, gap_change = 0.0;
+  double chain_seconds = 0.0, cluster_seconds = 0.0;    // wall time of the two kinds of solves
+  bool ok = true;          // false: a system was not positive definite
+  int failed_chain = -1;   // then: the chain (or the first chain of the cluster)
+};
+
+class VelocitySolve {
+ public:
+  enum class Stage {
+    Full,         // assemble and factorise every system
+    Predictor     // the heun predictor: chains solved alone reuse the factor
+                  // of the last Full solve of the same layout (ChainSolver::refine)
+  };
+  MobilityModel mobility;
+  HingeMode hinges = HingeMode::Implicit;
+  double dt = 0.0;
+
+  // ---- filling, once per solve (workspace kept: no allocation once grown)
+  // layout: identifies the chains that may keep factors (their keep slots);
+  // keep_size: the number of keep slots (one per body of those chains)
+  void begin(int layout, int keep_size);
+  // n bodies in chain order, joint k between bodies k and k+1; keep_slot:
+  // first of n slots where its factor is kept, or -1. Returns its first body.
+  int add_chain(int n, int keep_slot = -1);
+  ChainLink &body(int i) { return bodies[i]; }
+  ChainJoint &joint(int i) { return joints[i]; }    // the joint after body i
+  // a contact between bodies (indices of add_chain), with its image velocity
+  void add_contact(const ClusterContact &c) { contacts.push_back(c); }
+  int body_count() const { return static_cast<int>(bodies.size()); }
+  int chain_count() const { return static_cast<int>(chain_first.size()); }
+  int chain_first_body(int c) const { return chain_first[c]; }
+  int contact_count() const { return static_cast<int>(contacts.size()); }
+
+  // ---- the solve
+  bool solve(const AmbientFlow &flow, Stage stage);
+
+  // ---- results
+  const Eigen::Vector3d &force(int i) const { return Fc[i]; }
+  const Eigen::Vector3d &torque(int i) const { return Tc[i]; }
+  const ClusterContact &contact_input(int c) const { return contacts[c]; }
+  const ContactState &contact(int c) const { return states[c]; }
+  bool clustered(int body) const { return cluster_of_chain[chain_of_body[body]] >= 0; }
+  const SolveStats &stats() const { return st; }
+
+ private:
+  std::vector<ChainLink> bodies;
+  std::vector<ChainJoint> joints;
+  std::vector<ClusterContact> contacts;
+  std::vector<int> chain_first, chain_keep, chain_of_body, chain_parent, cluster_of_chain;
+  std::vector<Eigen::Vector3d> Fc, Tc;
+  std::vector<ContactState> states;
+  SolveStats st;
+
+  // kept factors and multipliers of chains solved alone (by keep slot)
+  std::vector<TridiagonalFactor<3>> keep_f3;
+  std::vector<BlockVec<3>> keep_l3;
+  std::vector<TridiagonalFactor<6>> keep_f6;
+  std::vector<BlockVec<6>> keep_l6;
+  std::vector<Eigen::Quaterniond> keep_q;
+  std::vector<char> keep_ok;
+  int layout = -1, kept_layout = -2;
+  HingeMode kept_hinges = HingeMode::Implicit;
+  double kept_dt = 0.0;
+
+  ChainSolver chain_solver;
+  ClusterSolver cluster_solver;
+  // one cluster's input and result (workspace)
+  std::vector<ClusterBody> cbodies;
+  std::vector<ClusterJoint> cjoints;
+  std::vector<ClusterContact> ccontacts;
+  std::vector<int> cbody_of, ccontact_of, cluster_chains, cluster_contacts;
+  ClusterResult cresult;
+
+  int find(int c);
+  void find_clusters();
+  bool solve_chain(const AmbientFlow &flow, int c, Stage stage);
+  bool solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1);    // cluster_chains[k0..k1), cluster_contacts[q0..q1)
+};
+
+}    // namespace FiberNumerics
+
+#endif

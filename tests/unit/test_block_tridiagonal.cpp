@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// Joint system of a chain: the block-tridiagonal W of MODEL.md 2.5 and 7.2
+// equals J M J^T (+ the hinge compliance) built from the joint Jacobian, its
+// block Cholesky factor solves it, and the chain solver's refinement from a
+// kept factor recovers the solve at a nearby configuration to second order.
+#include "fiber_block_tridiagonal.h"
+#include "fiber_chain.h"
+#include "fiber_resistance.h"
+#include "fiber_small_matrix.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+#include <random>
+
+using namespace FiberNumerics;
+
+namespace {
+struct RandomChain {
+  std::vector<LinkPieces> pieces;
+  std::vector<Eigen::Vector3d> p;
+  std::vector<double> l;
+  std::vector<SegmentMobility> m;
+  std::vector<Eigen::Matrix3d> C;
+  RandomChain(int n, std::mt19937 &rng)
+  {
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int i = 0; i < n; i++) {
+      l.push_back(1.0 + 0.1 * i);
+      m.push_back(segment_mobility(l.back(), 5.0 + i, 1.0));
+      p.push_back(Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized());
+      pieces.emplace_back();
+      pieces.back().set(p.back(), l.back(), m.back());
+      const Eigen::Matrix3d R = Eigen::Matrix3d::Random();
+      C.push_back(R * R.transpose() + 0.1 * Eigen::Matrix3d::Identity());
+    }
+  }
+  // dense J M J^T (+ blockdiag(0, C_k) with hinge rows)
+  Eigen::MatrixXd dense(int B) const
+  {
+    const int n = static_cast<int>(p.size()), nj = n - 1;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(B * nj, 6 * n), M = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+    for (int i = 0; i < n; i++) {
+      M.block<3, 3>(6 * i, 6 * i) = axial(p[i], m[i].mu_t_par, m[i].mu_t_perp);
+      M.block<3, 3>(6 * i + 3, 6 * i + 3) = axial(p[i], m[i].mu_r_par, m[i].mu_r_perp);
+    }
+    for (int k = 0; k < nj; k++) {
+      J.block<3, 3>(B * k, 6 * k) = Eigen::Matrix3d::Identity();
+      J.block<3, 3>(B * k, 6 * k + 3) = -l[k] * cross_matrix(p[k]);    // w x l p = -l [p]x w
+      J.block<3, 3>(B * k, 6 * (k + 1)) = -Eigen::Matrix3d::Identity();
+      J.block<3, 3>(B * k, 6 * (k + 1) + 3) = -l[k + 1] * cross_matrix(p[k + 1]);
+      if (B == 6) {
+        J.block<3, 3>(B * k + 3, 6 * k + 3) = Eigen::Matrix3d::Identity();
+        J.block<3, 3>(B * k + 3, 6 * (k + 1) + 3) = -Eigen::Matrix3d::Identity();
+      }
+    }
+    Eigen::MatrixXd W = J * M * J.transpose();
+    if (B == 6)
+      for (int k = 0; k < nj; k++) W.block<3, 3>(6 * k + 3, 6 * k + 3) += C[k];
+    return W;
+  }
+};
+
+template <int B> void check_assembly_and_solve(int n, std::mt19937 &rng)
+{
+  const RandomChain c(n, rng);
+  const int nj = n - 1;
+  BlockTridiagonal<B> W;
+  W.resize(nj);
+  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
+  const Eigen::MatrixXd D = c.dense(B);
+  for (int j = 0; j < nj; j++)
+    for (int k = 0; k < nj; k++) {
+      Block<B> expect = Block<B>::Zero();
+      if (j == k) expect = W.diag[j];
+      else if (j == k + 1) expect = W.lower[j];
+      else if (k == j + 1) expect = W.lower[k].transpose();
+      EXPECT_LT((D.block<B, B>(B * j, B * k) - expect).norm(), 1e-12 * D.norm()) << n << " " << j << " " << k;
+    }
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<BlockVec<B>> b(nj), y(nj);
+  Eigen::VectorXd rhs(B * nj);
+  for (int j = 0; j < nj; j++) {
+    for (int i = 0; i < B; i++) b[j][i] = g(rng);
+    rhs.segment<B>(B * j) = b[j];
+  }
+  const std::vector<BlockVec<B>> b0 = b;
+  std::vector<TridiagonalFactor<B>> f;
+  ASSERT_TRUE(solve_block_tridiagonal<B>(W, b, f));
+  const Eigen::VectorXd x = D.ldlt().solve(rhs);
+  for (int j = 0; j < nj; j++) EXPECT_LT((b[j] - x.segment<B>(B * j)).norm(), 1e-9 * x.norm()) << n;
+  // W x from the blocks reproduces the right-hand side
+  multiply_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), b.data(), y.data());
+  for (int j = 0; j < nj; j++) EXPECT_LT((y[j] - b0[j]).norm(), 1e-9 * rhs.norm()) << n;
+}
+}    // namespace
+
+TEST(BlockTridiagonal, BallJointMatrixIsJMJtAndSolves)
+{
+  std::mt19937 rng(3);
+  for (int n : {2, 3, 5, 20, 50}) check_assembly_and_solve<3>(n, rng);
+}
+
+TEST(BlockTridiagonal, HingeMatrixIsJMJtPlusComplianceAndSolves)
+{
+  std::mt19937 rng(4);
+  for (int n : {2, 3, 5, 20, 50}) check_assembly_and_solve<6>(n, rng);
+}
+
+TEST(BlockTridiagonal, ReportsIndefinitePivot)
+{
+  BlockTridiagonal<3> W;
+  W.resize(2);
+  W.diag[0] = Eigen::Matrix3d::Identity();
+  W.diag[1] = -Eigen::Matrix3d::Identity();
+  std::vector<BlockVec<3>> b(2, Eigen::Vector3d::Ones());
+  std::vector<TridiagonalFactor<3>> f;
+  EXPECT_FALSE(solve_block_tridiagonal<3>(W, b, f));
+}
+
+namespace {
+// a bent 5-link chain with hinges in shear, rotated by angle e about a
+// fixed axis per link (a configuration e away from the reference)
+std::vector<ChainLink> bent_chain(double e)
+{
+  std::vector<ChainLink> links;
+  Eigen::Quaterniond q(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 0.3, 0.2).normalized()));
+  Eigen::Vector3d x(0.3, -0.2, 0.1);
+  for (int s = 0; s < 5; s++) {
+    const Eigen::Quaterniond qs =
+        (Eigen::Quaterniond(Eigen::AngleAxisd(e * (1 + s), Eigen::Vector3d(0.2, 1, 0.4 * s).normalized())) * q).normalized();
+    const Eigen::Vector3d p = qs * Eigen::Vector3d::UnitZ();
+    if (s > 0) x += links.back().p + p;
+    links.push_back({x, p, qs, 1.0, segment_mobility(1.0, 10.5, 1.0), Eigen::Vector3d(0.1 * s, -0.05, 0.02),
+                     Eigen::Vector3d(0.0, 0.01 * s, 0.0)});
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()))).normalized();
+  }
+  return links;
+}
+}    // namespace
+
+TEST(ChainSolver, RefinementFromAKeptFactorIsSecondOrder)
+{
+  // heun's predictor solves at y* = y_n + O(dt) with the factor of y_n and one
+  // refinement step from Lambda_n: the error against the exact solve at y*
+  // falls with the square of the distance (ratio 4 when it halves)
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const std::vector<ChainJoint> joints(4, {Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())), 250.0, 167.0});
+  for (const HingeMode mode : {HingeMode::Implicit, HingeMode::Explicit}) {
+    double err[3], lag[3];
+    int i = 0;
+    for (const double e : {4e-3, 2e-3, 1e-3}) {
+      std::vector<TridiagonalFactor<6>> f6(4);
+      std::vector<BlockVec<6>> l6(4);
+      std::vector<TridiagonalFactor<3>> f3(4);
+      std::vector<BlockVec<3>> l3(4);
+      Eigen::Quaterniond q_mid;
+      const ChainKeep keep{f3.data(), l3.data(), f6.data(), l6.data(), &q_mid};
+      ChainSolver solver;
+      ChainDiagnostics d;
+      std::vector<Eigen::Vector3d> Fc(5), Tc(5), Fr(5), Tr(5), Fe(5), Te(5);
+      const auto y0 = bent_chain(0.0), y1 = bent_chain(e);
+      solver.solve(flow, y0.data(), 5, joints.data(), mode, 0.004, Fc.data(), Tc.data(), d, &keep);
+      solver.refine(flow, y1.data(), 5, joints.data(), mode, 0.004, Fr.data(), Tr.data(), d, keep);
+      solver.solve(flow, y1.data(), 5, joints.data(), mode, 0.004, Fe.data(), Te.data(), d);
+      ASSERT_TRUE(d.ok);
+      double e2 = 0, l2 = 0, n2 = 0;
+      for (int s = 0; s < 5; s++) {
+        e2 += (Fr[s] - Fe[s]).squaredNorm() + (Tr[s] - Te[s]).squaredNorm();
+        l2 += (Fc[s] - Fe[s]).squaredNorm() + (Tc[s] - Te[s]).squaredNorm();
+        n2 += Fe[s].squaredNorm() + Te[s].squaredNorm();
+      }
+      err[i] = std::sqrt(e2 / n2);
+      lag[i++] = std::sqrt(l2 / n2);    // the forces of y_n, unrefined: first order
+    }
+    const bool imp = mode == HingeMode::Implicit;
+    EXPECT_NEAR(err[0] / err[1], 4.0, 0.4) << imp;
+    EXPECT_NEAR(err[1] / err[2], 4.0, 0.4) << imp;
+    EXPECT_NEAR(lag[1] / lag[2], 2.0, 0.2) << imp;
+    EXPECT_LT(err[2], 0.1 * lag[2]) << imp;
+    std::printf("[ refine ] %s hinges: relative error %.2e %.2e %.2e (unrefined %.2e %.2e %.2e)\n",
+                imp ? "implicit" : "explicit", err[0], err[1], err[2], lag[0], lag[1], lag[2]);
+  }
+}
+
+TEST(ChainSolver, RefinementIsExactForARigidRotationOfTheChain)
+{
+  // W is covariant: after a rigid rotation R of the whole chain (in zero
+  // flow, with the forces turned too) the kept factor turned by R solves the
+  // new system exactly, however large the rotation
+  const AmbientFlow still;
+  const std::vector<ChainJoint> joints(4, {Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX())), 250.0, 167.0});
+  const Eigen::Quaterniond R(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()));
+  auto y0 = bent_chain(0.0), y1 = y0;
+  for (auto &L : y1) {
+    L.x = R * L.x;
+    L.q = R * L.q;
+    L.p = R * L.p;
+    L.F = R * L.F;
+    L.T = R * L.T;
+  }
+  for (const HingeMode mode : {HingeMode::Implicit, HingeMode::Explicit}) {
+    std::vector<TridiagonalFactor<6>> f6(4);
+    std::vector<BlockVec<6>> l6(4);
+    std::vector<TridiagonalFactor<3>> f3(4);
+    std::vector<BlockVec<3>> l3(4);
+    Eigen::Quaterniond q_mid;
+    const ChainKeep keep{f3.data(), l3.data(), f6.data(), l6.data(), &q_mid};
+    ChainSolver solver;
+    ChainDiagnostics d;
+    std::vector<Eigen::Vector3d> Fc(5), Tc(5), Fr(5), Tr(5), Fe(5), Te(5);
+    solver.solve(still, y0.data(), 5, joints.data(), mode, 0.004, Fc.data(), Tc.data(), d, &keep);
+    solver.refine(still, y1.data(), 5, joints.data(), mode, 0.004, Fr.data(), Tr.data(), d, keep);
+    solver.solve(still, y1.data(), 5, joints.data(), mode, 0.004, Fe.data(), Te.data(), d);
+    for (int s = 0; s < 5; s++) {
+      EXPECT_LT((Fr[s] - Fe[s]).norm(), 1e-11 * (1 + Fe[s].norm())) << s;
+      EXPECT_LT((Tr[s] - Te[s]).norm(), 1e-11 * (1 + Te[s].norm())) << s;
+    }
+  }
+}
