@@ -25,7 +25,8 @@ add_library(fiber_numerics STATIC
   src/FIBER/fiber_flow.cpp
   src/FIBER/fiber_chain.cpp
   src/FIBER/fiber_segment_contact.cpp
-  src/FIBER/fiber_cluster.cpp)
+  src/FIBER/fiber_cluster.cpp
+  src/FIBER/fiber_data_check.cpp)
 target_include_directories(fiber_numerics PUBLIC src/FIBER)
 target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 
@@ -38,7 +39,8 @@ add_library(fiber SHARED
   src/FIBER/pair_fiber_friction_clusters.cpp
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/compute_fiber_contact_atom.cpp
-  src/FIBER/fiber_register.cpp)
+  src/FIBER/fiber_register.cpp
+  src/FIBER/fiber_replicate.cpp)
 # the matching source tree first: it has the headers Debian does not install
 target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})
 target_link_libraries(fiber PUBLIC fiber_numerics LAMMPS::lammps MPI::MPI_CXX)

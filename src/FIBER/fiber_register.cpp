@@ -7,9 +7,13 @@
 #include "atom.h"
 #include "atom_vec_fiberseg.h"
 #include "command.h"
+#include "comm.h"
 #include "compute_fiber_contact_atom.h"
 #include "compute_stress_slenderbody.h"
 #include "create_box.h"
+#include "error.h"
+#include "fiber_data_check.h"
+#include "fiber_replicate.h"
 #include "fix_fiber_inertialess.h"
 #include "fix_fiber_joint.h"
 #include "pair_fiber_friction.h"
@@ -17,10 +21,16 @@
 #include "input.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
+#include "library.h"
 #include "modify.h"
 #include "read_data.h"
 #include "read_restart.h"
 #include "version.h"
+
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -104,16 +114,84 @@ template <class Base> class Reregistering : public Command {
   }
 };
 
+// read_data of a fiberseg system: the file is checked first (rank 0 reads
+// it, every rank stops with the same ERROR), since the stock reader crashes
+// or hangs on some malformed files (fiber_data_check.h)
+class CheckedReadData : public Command {
+ public:
+  CheckedReadData(LAMMPS *lmp) : Command(lmp) {}
+  void command(int narg, char **arg) override
+  {
+    if (!registered(lmp)) register_maps(lmp);
+    if (narg > 0 && atom->atom_style && strcmp(atom->atom_style, "fiberseg") == 0) check(arg[0]);
+    ReadData base(lmp);
+    base.command(narg, arg);
+  }
+
+ private:
+  void check(const std::string &file)
+  {
+    std::string message;
+    if (comm->me == 0 && !utils::strmatch(file, "\\.gz$")) {
+      std::ifstream in(file);
+      if (in) message = FiberData::check_fiberseg_data(in, file);    // unreadable: the stock error
+    }
+    int n = static_cast<int>(message.size());
+    MPI_Bcast(&n, 1, MPI_INT, 0, world);
+    if (n == 0) return;
+    message.resize(n);
+    MPI_Bcast(&message[0], n, MPI_CHAR, 0, world);
+    error->all(FLERR, message);
+  }
+};
+
 void register_commands(LAMMPS *lmp)
 {
   auto &cmap = *lmp->input->command_map;
   cmap["fiber_register"] = &command_creator<FiberRegisterCommand>;
   cmap["read_restart"] = &command_creator<Reregistering<ReadRestart>>;
-  cmap["read_data"] = &command_creator<Reregistering<ReadData>>;
+  cmap["read_data"] = &command_creator<CheckedReadData>;
   cmap["create_box"] = &command_creator<Reregistering<CreateBox>>;
+  cmap["replicate"] = &command_creator<FiberReplicate>;
+}
+
+// one line of names in the layout of the stock help (-h)
+void print_names(FILE *fp, const char *section, const std::vector<std::string> &names)
+{
+  fprintf(fp, "* %s:\n", section);
+  int pos = 0;
+  for (const auto &n : names) {
+    const int width = n.size() < 16 ? 16 : n.size() < 32 ? 32 : 48;
+    if (pos + width > 80) {
+      fprintf(fp, "\n");
+      pos = 0;
+    }
+    fprintf(fp, "%-*s", width, n.c_str());
+    pos += width;
+  }
+  fprintf(fp, "\n\n");
 }
 
 }    // namespace
+
+void LAMMPS_NS::fiber_print_styles(FILE *fp)
+{
+  std::vector<std::string> fix, compute, pair;
+  for (const StyleEntry &e : styles) {
+    if (e.fix) fix.emplace_back(e.name);
+    if (e.compute) compute.emplace_back(e.name);
+    if (e.pair) pair.emplace_back(e.name);
+  }
+  fprintf(fp, "List of the FIBER package styles registered by this executable\n\n");
+  print_names(fp, "Atom styles", {"fiberseg"});
+  print_names(fp, "Pair styles", pair);
+  print_names(fp, "Fix styles", fix);
+  print_names(fp, "Compute styles", compute);
+  print_names(fp, "Command styles", {"fiber_register"});
+  fprintf(fp, "FIBER also wraps the stock commands read_data (checks fiberseg data files),\n"
+              "read_restart and create_box (re-register the styles after clear) and\n"
+              "replicate (replicates fiberseg systems)\n\n");
+}
 
 void LAMMPS_NS::fiber_register_styles(LAMMPS *lmp)
 {
@@ -126,6 +204,28 @@ extern "C" int fiber_register_lammps(void *lmp)
   if (!lmp) return 1;
   fiber_register_styles(static_cast<LAMMPS *>(lmp));
   return 0;
+}
+
+extern "C" void *fiber_extract_atom(void *lmp, const char *name, int *datatype, int *cols)
+{
+  if (!lmp || !name) return nullptr;
+  Atom *atom = static_cast<LAMMPS *>(lmp)->atom;
+  *cols = 0;
+  *datatype = LAMMPS_DOUBLE;
+  if (strcmp(name, "halflen") == 0) return AtomVecFiberSeg::halflen_of(atom);
+  // 2D arrays of LAMMPS's memory class are contiguous: the first row's address
+  double **q2 = nullptr;
+  if (strcmp(name, "quat") == 0) q2 = AtomVecFiberSeg::quat_of(atom);
+  if (strcmp(name, "rest") == 0) q2 = AtomVecFiberSeg::rest_of(atom);
+  if (q2) {
+    *datatype = LAMMPS_DOUBLE_2D;
+    *cols = 4;
+    return q2[0];
+  }
+  *datatype = sizeof(tagint) == 8 ? LAMMPS_INT64 : LAMMPS_INT;
+  if (strcmp(name, "prev") == 0) return AtomVecFiberSeg::prev_of(atom);
+  if (strcmp(name, "next") == 0) return AtomVecFiberSeg::next_of(atom);
+  return nullptr;
 }
 
 /* ----------------------------------------------------------------------
