@@ -40,7 +40,8 @@ add_library(fiber SHARED
   src/FIBER/compute_stress_slenderbody.cpp
   src/FIBER/compute_fiber_contact_atom.cpp
   src/FIBER/fiber_register.cpp
-  src/FIBER/fiber_replicate.cpp)
+  src/FIBER/fiber_replicate.cpp
+  src/FIBER/fiber_fix_checks.cpp)
 # the matching source tree first: it has the headers Debian does not install
 target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})
 target_link_libraries(fiber PUBLIC fiber_numerics LAMMPS::lammps MPI::MPI_CXX)

@@ -15,8 +15,9 @@ add_test(NAME lammps_physics COMMAND test_lammps)
 set_tests_properties(lammps_physics PROPERTIES
   ENVIRONMENT "FIBER_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=1" TIMEOUT 900)
 
-# script tests: lmp_fiber as a subprocess (errors exit the process; MPI runs)
-foreach(t errors mpi)
+# script tests: lmp_fiber as a subprocess (errors exit the process; MPI runs;
+# the seeded fuzz test of bad data files and input scripts)
+foreach(t errors mpi fuzz)
   add_test(NAME ${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${t}.py)
   set_tests_properties(${t} PROPERTIES TIMEOUT 900
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")

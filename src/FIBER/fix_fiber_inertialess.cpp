@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fiber_fix_checks.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_velocity.h"
 #include "fix_fiber_joint.h"
@@ -130,6 +131,7 @@ void FixFiberInertialess::init()
     error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
+  fiber_check_sole_fix(lmp, this);
 
   deform = nullptr;
   for (int j = 0; j < modify->nfix; j++)

@@ -32,8 +32,19 @@ CASES = [
     ("radius <= 0", "1 1 1 0.0 1.0 1 0 0 0 5 5 5", "", "Atom 1 in the Atoms section has radius 0"),
     ("half-length < 0", "1 1 1 0.05 -2 1 0 0 0 5 5 5", "", "has half-length -2"),
     ("zero quaternion", "1 1 1 0.05 1.0 0 0 0 0 5 5 5", "", "has quaternion (0 0 0 0)"),
-    ("too few columns", "1 1 1 0.05 1.0 1 0 0 5 5 5", "", "Incorrect atom format in data file"),
-    ("too many columns", "1 1 1 0.05 1.0 1 0 0 0 5 5 5 7 8", "", "Incorrect atom format"),
+    ("too few columns", "1 1 1 0.05 1.0 1 0 0 5 5 5", "",
+     "line 13: the Atoms line has 11 values; atom_style fiberseg needs 12 values (id fiber-ID type radius "
+     "half-length qw qx qy qz x y z) or 15"),
+    ("too many columns", "1 1 1 0.05 1.0 1 0 0 0 5 5 5 7 8", "", "line 13: the Atoms line has 14 values"),
+    ("coordinate not finite", "1 1 1 0.05 1.0 1 0 0 0 5 nan 5", "", "line 13: y 'nan' of atom 1 is not a finite number"),
+    ("coordinate far from the box", "1 1 1 0.05 1.0 1 0 0 0 5 5 -2e3", "",
+     "line 13: position z = -2e3 of atom 1 is more than 100 box lengths from the box"),
+    ("atom type not declared", "1 1 3 0.05 1.0 1 0 0 0 5 5 5", "",
+     "atom type '3' of atom 1 is not allowed; the header declares 1 atom types (1..1)"),
+    ("atoms missing", "1 1 1 0.05 1.0 1 0 0 0 5 5 5\n2 1 1 0.05 1.0 1 0 0 0 5 5 7".replace("\n2", "\n\n2"), "",
+     "line 14: the Atoms line has 0 values; atom_style fiberseg needs 12 values"),
+    ("second fix fiber/inertialess", None, FIX + "fix two all fiber/inertialess eta0 1.0\nrun 0\n",
+     "Fix move fiber/inertialess and fix two fiber/inertialess both act on 1 segments (groups all and all overlap)"),
     ("missing eta0", None, "fix move all fiber/inertialess scheme ab2\n", "needs the keyword eta0"),
     ("negative eta0", None, "fix move all fiber/inertialess eta0 -1\n", "eta0 = -1 is not allowed"),
     ("non-numeric eta0", None, "fix move all fiber/inertialess eta0 abc\n", "Expected floating point parameter"),
@@ -181,6 +192,8 @@ def main():
         ("loop", loop_data(d), "form a loop"),
         ("open joint", chain_data(d, [1, 1], [(1, 2)], gap=0.5, name="d5"), "joint 1 -> 2 is open by 0.5"),
         ("unjoined segment in a fiber", chain_data(d, [1, 1, 1], [(1, 2)], name="d6"), "only 2 of them are joined"),
+        ("bond to a missing atom", chain_data(d, [1, 1], [(1, 5)], name="d7"),
+         "line 20: bond 1 joins atom 5, which is not in the Atoms section"),
     ]
     for name, data, expected in topo:
         expect_error(res, name, JHEAD.format(data=data) + run, expected, d)
