@@ -41,11 +41,15 @@ add_library(fiber SHARED
   src/FIBER/compute_fiber_contact_atom.cpp
   src/FIBER/fiber_register.cpp
   src/FIBER/fiber_replicate.cpp
-  src/FIBER/fiber_fix_checks.cpp)
+  src/FIBER/fiber_fix_checks.cpp
+  src/FIBER/pair_fiber_friction_file.cpp)
 # the matching source tree first: it has the headers Debian does not install
 target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})
 target_link_libraries(fiber PUBLIC fiber_numerics LAMMPS::lammps MPI::MPI_CXX)
 target_link_options(fiber PRIVATE "LINKER:-z,nodelete")
+# pair_coeff ... file NAME: the repository's potentials/ (an installed
+# libfiber also looks in <prefix>/share/fiber/potentials)
+target_compile_definitions(fiber PRIVATE FIBER_SOURCE_POTENTIALS="${CMAKE_CURRENT_SOURCE_DIR}/potentials")
 set_target_properties(fiber PROPERTIES CXX_VISIBILITY_PRESET default)
 
 # ---- lmp_fiber: a drop-in lmp with the styles and the plugin command ------

@@ -18,10 +18,12 @@
 #include "neigh_list.h"
 #include "neighbor.h"
 #include "pair_fiber_friction_clusters.h"
+#include "pair_fiber_friction_file.h"
 #include "update.h"
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 using namespace LAMMPS_NS;
 
@@ -147,6 +149,13 @@ void PairFiberFriction::coeff(int narg, char **arg)
 {
   const std::string usage = "; usage: pair_coeff I J <F> <a> [mu_s [mu_k]] or pair_coeff I J scaled "
                             "<F*> <a*> [mu_s [mu_k]]";
+  if (narg >= 3 && strcmp(arg[2], "file") == 0) {    // a set of a potential file
+    auto words = fiber_friction_file_args(lmp, narg, arg);
+    std::vector<char *> args;
+    for (auto &w : words) args.push_back(&w[0]);
+    coeff(static_cast<int>(args.size()), args.data());
+    return;
+  }
   if (narg < 4) error->all(FLERR, "Incorrect args for pair coefficients of fiber/friction" + usage);
   if (!allocated) allocate();
   int ilo, ihi, jlo, jhi;

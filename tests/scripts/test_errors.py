@@ -203,6 +203,30 @@ def main():
                  JHEAD.format(data=good).replace("comm_modify cutoff 12", "comm_modify cutoff 3") + run,
                  "communication cutoff 3 is shorter than the longest fiber (6)", d)
 
+    # pair_coeff ... file FILE SET
+    pot = HEAD.format(data=write_data(d, GOOD_ATOM)) + "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
+    with open(os.path.join(d, "bad.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\ncut scaled 900 20 0.5 20 0\nlaw squared 900 20 1 20 0\n"
+                "mu scaled 900 20 1 1 2\n")
+    with open(os.path.join(d, "short.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\nlong scaled 900 20 1 0 0\nshort scaled 900 20 1\n")
+    with open(os.path.join(d, "word.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\nword scaled 900 x 1 0 0\n")
+    for name, coeff, expected in [
+            ("unknown set", "file switzer2003.fiber paper",
+             "has no set paper; its sets: switzer2003, switzer2003_frictionless"),
+            ("missing file", "file none.fiber switzer2003", "cannot open pair fiber/friction potential file none.fiber"),
+            ("file without set", "file switzer2003.fiber", "'file' takes a file, a set name"),
+            ("unknown keyword after the set", "file switzer2003.fiber switzer2003 mu 3", "keyword mu is unknown"),
+            ("cutoff not the style's", "file bad.fiber cut", "set cut: h_c = 0.5 is not the gap cutoff"),
+            ("unknown law", "file bad.fiber law", "set law: law squared is unknown"),
+            ("mu_k > mu_s", "file bad.fiber mu", "set mu: mu_s = 1, mu_k = 2 are not allowed"),
+            ("entry cut short", "file short.fiber long", "Incorrect format in pair fiber/friction potential file"),
+    ]:
+        expect_error(res, "pair_coeff " + name, pot + "pair_coeff * * " + coeff + "\n", expected, d)
+    expect_error(res, "pair_coeff not a number", pot + "pair_coeff * * file word.fiber word\n",
+                 "Not a valid floating-point number: 'x'", d)
+
     # ways to get the styles
     data = write_data(d, GOOD_ATOM)
     run = HEAD.format(data=data) + FIX + "run 10\n"
