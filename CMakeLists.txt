@@ -14,6 +14,8 @@ option(FIBER_BUILD_TESTS "Build the test suite" ON)
 option(FIBER_BUILD_BENCH "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_LIBDIR lib)    # P/lib, as documented (not lib/<multiarch>)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(LAMMPS REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -44,8 +46,9 @@ add_library(fiber SHARED
   src/FIBER/fiber_fix_checks.cpp
   src/FIBER/pair_fiber_friction_file.cpp)
 # the matching source tree first: it has the headers Debian does not install
-target_include_directories(fiber PUBLIC ${LAMMPS_SOURCE_DIR})
-target_link_libraries(fiber PUBLIC fiber_numerics LAMMPS::lammps MPI::MPI_CXX)
+target_include_directories(fiber PUBLIC $<BUILD_INTERFACE:${LAMMPS_SOURCE_DIR}>
+                                        $<INSTALL_INTERFACE:include/fiber>)
+target_link_libraries(fiber PUBLIC $<BUILD_INTERFACE:fiber_numerics> LAMMPS::lammps MPI::MPI_CXX)
 target_link_options(fiber PRIVATE "LINKER:-z,nodelete")
 # pair_coeff ... file NAME: the repository's potentials/ (an installed
 # libfiber also looks in <prefix>/share/fiber/potentials)
@@ -57,7 +60,10 @@ add_executable(lmp_fiber src/lmp_fiber.cpp ${LAMMPS_SOURCE_DIR}/PLUGIN/plugin.cp
 target_compile_definitions(lmp_fiber PRIVATE LMP_PLUGIN)
 target_include_directories(lmp_fiber PRIVATE ${LAMMPS_SOURCE_DIR}/PLUGIN)
 target_link_libraries(lmp_fiber PRIVATE fiber ${CMAKE_DL_LIBS})
-set_target_properties(lmp_fiber PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+set_target_properties(lmp_fiber PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>"
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+include(FiberInstall)    # cmake --install: bin, lib, Python package, share, CMake config
 
 if(FIBER_BUILD_TESTS)
   enable_testing()

@@ -17,7 +17,7 @@ set_tests_properties(lammps_physics PROPERTIES
 
 # script tests: lmp_fiber as a subprocess (errors exit the process; MPI runs;
 # the seeded fuzz test of bad data files and input scripts)
-foreach(t errors mpi fuzz)
+foreach(t errors mpi fuzz install)
   add_test(NAME ${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${t}.py)
   set_tests_properties(${t} PROPERTIES TIMEOUT 900
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")

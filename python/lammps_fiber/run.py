@@ -6,12 +6,12 @@ import os
 import subprocess
 import sys
 
-from . import _repo_root, lammps
+from . import _repo_root, installed_dir, lammps
 
 
 def default_exe():
-    """lmp_fiber of $FIBER_BUILD_DIR, else of <repo>/build."""
-    bdir = os.environ.get("FIBER_BUILD_DIR", os.path.join(_repo_root(), "build"))
+    """lmp_fiber of $FIBER_BUILD_DIR, else of the installed FIBER, else of <repo>/build."""
+    bdir = os.environ.get("FIBER_BUILD_DIR") or installed_dir("bin") or os.path.join(_repo_root(), "build")
     return os.path.join(bdir, "lmp_fiber")
 
 

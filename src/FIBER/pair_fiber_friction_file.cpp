@@ -36,7 +36,11 @@ std::string installed_dir()
 {
   Dl_info info;
   if (!dladdr(reinterpret_cast<void *>(&installed_dir), &info) || !info.dli_fname) return "";
-  return utils::path_dirname(info.dli_fname) + "/../share/fiber/potentials";
+  char *lib = realpath(info.dli_fname, nullptr);    // prefix/lib/libfiber.so, links resolved
+  if (!lib) return "";
+  const std::string prefix = utils::path_dirname(utils::path_dirname(lib));
+  free(lib);
+  return prefix + "/share/fiber/potentials";
 }
 
 struct Entry {
@@ -97,7 +101,8 @@ std::string LAMMPS_NS::fiber_potential_path(const std::string &file)
   if (exists(file) || utils::strmatch(file, "^/")) return file;
   const char *env = std::getenv("LAMMPS_POTENTIALS");
   if (env && exists(std::string(env) + "/" + utils::path_basename(file))) return file;
-  for (const std::string &dir : {std::string(FIBER_SOURCE_POTENTIALS), installed_dir()})
+  // an installed libfiber prefers its own share directory
+  for (const std::string &dir : {installed_dir(), std::string(FIBER_SOURCE_POTENTIALS)})
     if (!dir.empty() && exists(dir + "/" + file)) return dir + "/" + file;
   return file;    // the reader reports where it looked
 }

@@ -36,9 +36,24 @@ def test_import_and_library_path():
     import lammps_fiber
     path = lammps_fiber.library_path()
     check("library_path() exists", os.path.isfile(path), path)
-    check("library_path() honours FIBER_BUILD_DIR (or FIBER_LIBRARY)",
-          os.environ.get("FIBER_LIBRARY") or
-          os.path.samefile(path, os.path.join(BUILD, "libfiber.so")), path)
+    want = os.environ.get("FIBER_LIBRARY") or os.path.join(BUILD, "libfiber.so")
+    check(f"library_path() is {'FIBER_LIBRARY' if os.environ.get('FIBER_LIBRARY') else 'FIBER_BUILD_DIR'}'s",
+          os.path.samefile(path, want), f"{path} vs {want}")
+    # FIBER_LIBRARY wins over FIBER_BUILD_DIR: point it at a copy elsewhere
+    import shutil
+    copy = os.path.join(TMP, "elsewhere", "libfiber.so")
+    os.makedirs(os.path.dirname(copy), exist_ok=True)
+    shutil.copy(path, copy)
+    old = os.environ.get("FIBER_LIBRARY")
+    os.environ["FIBER_LIBRARY"] = copy
+    try:
+        check("FIBER_LIBRARY takes precedence over FIBER_BUILD_DIR",
+              lammps_fiber.library_path() == os.path.abspath(copy), lammps_fiber.library_path())
+    finally:
+        if old is None:
+            os.environ.pop("FIBER_LIBRARY")
+        else:
+            os.environ["FIBER_LIBRARY"] = old
     for var, value in (("FIBER_LIBRARY", os.path.join(TMP, "no_such_libfiber.so")),
                        ("FIBER_BUILD_DIR", os.path.join(TMP, "no_such_build"))):
         old = {k: os.environ.get(k) for k in ("FIBER_LIBRARY", "FIBER_BUILD_DIR")}
@@ -174,6 +189,66 @@ run 0
           L.extract_global("triclinic") == 1 and list(box[2:5]) == [0.0, 0.0, 0.0] and
           np.allclose(np.array(box[1]) - np.array(box[0]), [12, 10, 8]), str(box[:5]))
     L.close()
+
+
+@test
+def test_extract_fiber_fields():
+    """numpy access to every fiberseg field: against the data file, compute
+    property/atom, the joints (rest rotations, neighbours) after a run."""
+    import lammps_fiber
+    from lammps import LMP_STYLE_ATOM, LMP_TYPE_ARRAY
+    from lammps_fiber import build
+    data = os.path.join(TMP, "data.fields")
+    build.write_fibers(data, nseg=3, rp=20, zeta=2.0, seed=4, nl3=1.0, theta_eq=0.3, phi_eq=0.2)
+    want = build.read_data(data)
+    L = lammps_fiber.lammps(["-log", "none", "-screen", "none"])
+    L.commands_string(f"""units lj
+atom_style fiberseg
+bond_style zero
+read_data {data}
+bond_coeff *
+comm_modify cutoff 7
+compute p all property/atom px py pz
+fix move all fiber/inertialess eta0 1.0 scheme euler
+fix joint all fiber/joint kappa 1.0
+run 0
+""")
+    ids = np.array(L.numpy.extract_atom("id"))[:L.extract_global("nlocal")]
+    o = np.argsort(ids)
+    q = lammps_fiber.extract_fiber(L, "quat")
+    check("quat: (nlocal, 4), the data file's unit quaternions",
+          q.shape == (len(ids), 4) and np.allclose(q[o], want["quat"], atol=1e-15))
+    check("halflen: the data file's", np.array_equal(lammps_fiber.extract_fiber(L, "halflen")[o], want["halflen"]))
+    parr = np.array(L.numpy.extract_compute("p", LMP_STYLE_ATOM, LMP_TYPE_ARRAY))[:len(ids)]
+    check("p = compute property/atom px py pz", np.allclose(lammps_fiber.extract_fiber(L, "p"), parr, atol=1e-15))
+    prev, nxt = lammps_fiber.extract_fiber(L, "prev"), lammps_fiber.extract_fiber(L, "next")
+    bonds = {(int(i), int(j)) for _, i, j in want["bonds"]}
+    check("prev/next: the joints of the Bonds section",
+          {(int(p_), int(t)) for p_, t in zip(prev, ids) if p_} == bonds and
+          {(int(t), int(n_)) for t, n_ in zip(ids, nxt) if n_} == bonds)
+    rest = lammps_fiber.extract_fiber(L, "rest")
+    qd = {int(t): q[k] for k, t in enumerate(ids)}
+    err = 0.0
+    for k, t in enumerate(ids):
+        if prev[k]:
+            a = qd[int(prev[k])] * np.array([1, -1, -1, -1])    # conjugate
+            err = max(err, np.max(np.abs(build.quat_multiply(a, q[k]) - rest[k])))
+    check("rest = q_prev^* q of the initial shape (fix fiber/joint)", err < 1e-12 and np.any(prev), f"{err:.1e}")
+    try:
+        lammps_fiber.extract_fiber(L, "omega_fiber")
+        check("unknown field raises FiberLibraryError", False)
+    except lammps_fiber.FiberLibraryError as exc:
+        check("unknown field raises FiberLibraryError naming the known ones", "quat" in str(exc))
+    L.close()
+    A = lammps_fiber.lammps(["-log", "none", "-screen", "none"])
+    A.commands_string("units lj\natom_style atomic\nregion b block 0 1 0 1 0 1\ncreate_box 1 b\n"
+                      "create_atoms 1 single 0.5 0.5 0.5\n")
+    try:
+        lammps_fiber.extract_fiber(A, "quat")
+        check("atom_style atomic: FiberLibraryError", False)
+    except lammps_fiber.FiberLibraryError as exc:
+        check("atom_style atomic: FiberLibraryError", "fiberseg" in str(exc))
+    A.close()
 
 
 @test
