@@ -27,14 +27,9 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
 import lammps_fiber
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, require, run_input
+from lammps_fiber.run import add_exe_option, require, run_input, strain_progress
 
 import numpy as np
 
@@ -78,7 +73,8 @@ def build_data(a, path, theta, phi):
 def run_lammps(a, f, mu):
     var = {"mu": mu, "seff": a.seff, "strain": a.strain, "dt": a.dt, "nevery": a.nevery,
            "data": f["data"], "out": f["out"]}
-    run_input("in.friction", var, f["log"], exe=a.exe)
+    run_input("in.friction", var, f["log"], exe=a.exe,
+              progress=strain_progress(a.strain, a.dt, label=os.path.basename(f["log"])))
 
 
 def blocks_se(x, nblock=5):

@@ -16,13 +16,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, require, run_input
+from lammps_fiber.run import add_exe_option, require, run_input, strain_progress
 
 import numpy as np
 
@@ -38,7 +33,8 @@ def lammps_vars(a):
 
 
 def run_lammps(a):
-    run_input("in.jeffery", lammps_vars(a), LOG, exe=a.exe, timeout=600)
+    run_input("in.jeffery", lammps_vars(a), LOG, exe=a.exe, timeout=600,
+              progress=strain_progress(a.strain, a.dt, a.gdot, "jeffery"))
 
 
 def plot(t, p, p_exact, t_cross_theory, T_theory, C, C_theory, r_e):

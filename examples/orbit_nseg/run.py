@@ -23,13 +23,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, require, run_input
+from lammps_fiber.run import add_exe_option, require, run_input, strain_progress
 
 import numpy as np
 
@@ -75,7 +70,7 @@ def run_case(a, rp, nseg, strain):
     var = {"nseg": nseg, "strain": strain, "dt": a.dt, "every": a.every, "seff": a.seff,
            "data": data, "out": out}
     t0 = time.time()
-    run_input("in.orbit_nseg", var, log, exe=a.exe)
+    run_input("in.orbit_nseg", var, log, exe=a.exe, progress=strain_progress(strain, a.dt, label=name))
     return out, time.time() - t0
 
 

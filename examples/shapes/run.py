@@ -21,13 +21,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REPO = os.path.dirname(os.path.dirname(HERE))
-try:
-    import lammps_fiber    # noqa: F401
-except ImportError:
-    sys.path.insert(0, os.path.join(REPO, "python"))
 from lammps_fiber import analysis, build
-from lammps_fiber.run import add_exe_option, require, run_input
+from lammps_fiber.run import add_exe_option, require, run_input, strain_progress
 
 import numpy as np
 
@@ -51,7 +46,7 @@ def run_lammps(a, name, theta, phi):
     var = {"theta": theta, "phi": phi, "seff": a.seff, "strain": a.strain, "dt": a.dt,
            "every": a.every, "dumpevery": a.dumpevery, "data": f["data"], "out": f["out"],
            "dump": f["dump"]}
-    run_input("in.shapes", var, f["log"], exe=a.exe)
+    run_input("in.shapes", var, f["log"], exe=a.exe, progress=strain_progress(a.strain, a.dt, label=name))
 
 
 # ---------------------------------------------------------------------------

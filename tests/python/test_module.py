@@ -252,6 +252,50 @@ run 0
 
 
 @test
+def test_progress():
+    """strain done and ETA of long runs; quiet unless a terminal or FIBER_PROGRESS=1."""
+    import io
+    from lammps_fiber import build
+    from lammps_fiber.run import Progress, run_input
+    old = {k: os.environ.pop(k, None) for k in ("FIBER_PROGRESS", "CI")}
+    try:
+        class Tty(io.StringIO):
+            def isatty(self):
+                return True
+        check("quiet into a pipe or file", not Progress(10, 0.1, stream=io.StringIO()).enabled)
+        check("shown on a terminal", Progress(10, 0.1, stream=Tty()).enabled)
+        os.environ["CI"] = "true"
+        check("quiet in CI, also on a terminal", not Progress(10, 0.1, stream=Tty()).enabled)
+        os.environ["FIBER_PROGRESS"] = "1"
+        out = io.StringIO()
+        pr = Progress(100, 0.1, label="test", stream=out)
+        text = pr.text(50, now=pr.t0 + 30.0)
+        check("half-way after 30 s: strain 5 of 10 (50 %), ETA 30s", text == "test: strain 5 of 10 (50 %), ETA 30s", text)
+        os.environ["FIBER_PROGRESS"] = "0"
+        check("FIBER_PROGRESS=0 turns it off", not Progress(10, 0.1, stream=Tty()).enabled)
+        os.environ["FIBER_PROGRESS"] = "1"
+        data = os.path.join(TMP, "data.progress")
+        build.write_single(data, (1, 0, 0), 10.0)
+        inp = os.path.join(TMP, "in.progress")
+        with open(inp, "w") as fh:
+            fh.write(one_segment_input(data, steps=40000, dt=1e-4))
+        for exe in (None, os.path.join(BUILD, "lmp_fiber")):
+            out = io.StringIO()
+            pr = Progress(40000, 1e-4, label="run", stream=out, every=0.05)
+            run_input(inp, {}, os.path.join(TMP, "log.progress"), exe=exe, progress=pr)
+            lines = out.getvalue().splitlines()
+            steps = [float(ln.split()[2]) for ln in lines]
+            check(f"run_input ({'lmp_fiber' if exe else 'in-process'}) reports the growing strain of the run",
+                  len(lines) >= 1 and all(ln.startswith("run: strain ") for ln in lines) and
+                  steps == sorted(steps) and 0 < steps[-1] <= 4.0, f"{len(lines)} lines, last {lines[-1:]}")
+    finally:
+        for k, v in old.items():
+            os.environ.pop(k, None)
+            if v is not None:
+                os.environ[k] = v
+
+
+@test
 def test_clear_needs_fiber_register():
     """'clear' recreates LAMMPS's style maps; fiber_register restores the styles."""
     from lammps_fiber import build
