@@ -7,7 +7,7 @@ add_executable(test_numerics unit/test_resistance.cpp unit/test_kinematics.cpp u
 target_link_libraries(test_numerics PRIVATE fiber_numerics GTest::gtest_main)
 add_test(NAME numerics COMMAND test_numerics)
 
-add_executable(test_lammps lammps/test_main.cpp lammps/test_inertialess.cpp lammps/test_stress.cpp lammps/test_atom_style.cpp lammps/test_joint.cpp lammps/test_pair.cpp lammps/test_friction.cpp lammps/test_replicate.cpp lammps/test_potentials.cpp)
+add_executable(test_lammps lammps/test_main.cpp lammps/test_inertialess.cpp lammps/test_stress.cpp lammps/test_atom_style.cpp lammps/test_joint.cpp lammps/test_pair.cpp lammps/test_friction.cpp lammps/test_replicate.cpp lammps/test_potentials.cpp lammps/test_continuity.cpp)
 target_link_libraries(test_lammps PRIVATE fiber GTest::gtest)
 set_target_properties(test_lammps PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
