@@ -12,8 +12,10 @@ target_link_libraries(test_lammps PRIVATE fiber GTest::gtest)
 set_target_properties(test_lammps PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 add_test(NAME lammps_physics COMMAND test_lammps)
+# the unit and physics tests are what scripts/sanitize.sh runs (ctest -L sanitize)
+set_tests_properties(numerics PROPERTIES LABELS sanitize)
 set_tests_properties(lammps_physics PROPERTIES
-  ENVIRONMENT "FIBER_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=1" TIMEOUT 900)
+  ENVIRONMENT "FIBER_TEST_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp;OMP_NUM_THREADS=1" TIMEOUT 900 LABELS sanitize)
 
 # script tests: lmp_fiber as a subprocess (errors exit the process; MPI runs;
 # the seeded fuzz test of bad data files and input scripts)
