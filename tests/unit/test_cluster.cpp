@@ -75,6 +75,7 @@ TEST(Cluster, SlipObeysTheCoulombBound)
 
 TEST(Cluster, ZeroStaticFrictionIsFrictionless)
 {
+  // alone, a mu_s = 0 contact makes no rows
   Pair2 s(0.0, 0.0, 0.3);
   ClusterResult r;
   solve_cluster(still, s.bodies, {}, s.contacts, r);
@@ -82,7 +83,25 @@ TEST(Cluster, ZeroStaticFrictionIsFrictionless)
     EXPECT_EQ(r.Fc[b].norm(), 0.0);
     EXPECT_EQ(r.Tc[b].norm(), 0.0);
   }
-  EXPECT_EQ(r.iterations, 1);
+  // next to a sticking contact, in the same solve: the mu_s = 0 contact
+  // carries no force, and the solve is the one without it
+  Pair2 p(5.0, 0.0, 0.3);
+  std::vector<ClusterBody> bodies = p.bodies;
+  bodies.push_back(body({0.5, -0.1, -0.2}, {0, 1, 0}, {-0.2, 0.1, 0}));
+  std::vector<ClusterContact> with = p.contacts;
+  with.push_back({0, 2, {0.5, 0, 0}, {0, 0.1, 0}, {0, 0, -1}, 1.0, 0.0, 0.0, Eigen::Vector3d::Zero()});
+  ClusterResult r1, r0;
+  solve_cluster(still, bodies, {}, with, r1);
+  solve_cluster(still, bodies, {}, p.contacts, r0);
+  ASSERT_TRUE(r1.contacts[0].stick);
+  EXPECT_GT(r1.Fc[1].norm(), 1e-3);                 // the sticking contact does work
+  EXPECT_EQ(r1.contacts[1].f.norm(), 0.0);
+  EXPECT_GT(r1.contacts[1].slip.norm(), 1e-3);      // body 2 slides freely over body 0
+  for (int b = 0; b < 3; b++) {
+    EXPECT_LT((r1.Fc[b] - r0.Fc[b]).norm(), 1e-14);
+    EXPECT_LT((r1.Tc[b] - r0.Tc[b]).norm(), 1e-14);
+  }
+  EXPECT_EQ(r1.Fc[2].norm(), 0.0);
 }
 
 TEST(Cluster, OrderOfContactsDoesNotMatter)
