@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fiber_fix_checks.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_velocity.h"
 #include "fiber_solve_exchange.h"
@@ -134,6 +135,7 @@ void FixFiberInertialess::init()
     error->all(FLERR, "Fix fiber/inertialess moves segments with the flow itself: use fix "
                       "deform with 'remap v' (not remap x or none)");
   check_segments();
+  fiber_check_sole_fix(lmp, this);
 
   const int idef = modify->find_fix_by_style("^deform");
   deform = idef >= 0 ? modify->fix[idef] : nullptr;

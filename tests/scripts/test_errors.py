@@ -32,8 +32,19 @@ CASES = [
     ("radius <= 0", "1 1 1 0.0 1.0 1 0 0 0 5 5 5", "", "Atom 1 in the Atoms section has radius 0"),
     ("half-length < 0", "1 1 1 0.05 -2 1 0 0 0 5 5 5", "", "has half-length -2"),
     ("zero quaternion", "1 1 1 0.05 1.0 0 0 0 0 5 5 5", "", "has quaternion (0 0 0 0)"),
-    ("too few columns", "1 1 1 0.05 1.0 1 0 0 5 5 5", "", "Incorrect atom format in data file"),
-    ("too many columns", "1 1 1 0.05 1.0 1 0 0 0 5 5 5 7 8", "", "Incorrect atom format"),
+    ("too few columns", "1 1 1 0.05 1.0 1 0 0 5 5 5", "",
+     "line 13: the Atoms line has 11 values; atom_style fiberseg needs 12 values (id fiber-ID type radius "
+     "half-length qw qx qy qz x y z) or 15"),
+    ("too many columns", "1 1 1 0.05 1.0 1 0 0 0 5 5 5 7 8", "", "line 13: the Atoms line has 14 values"),
+    ("coordinate not finite", "1 1 1 0.05 1.0 1 0 0 0 5 nan 5", "", "line 13: y 'nan' of atom 1 is not a finite number"),
+    ("coordinate far from the box", "1 1 1 0.05 1.0 1 0 0 0 5 5 -2e3", "",
+     "line 13: position z = -2e3 of atom 1 is more than 100 box lengths from the box"),
+    ("atom type not declared", "1 1 3 0.05 1.0 1 0 0 0 5 5 5", "",
+     "atom type '3' of atom 1 is not allowed; the header declares 1 atom types (1..1)"),
+    ("atoms missing", "1 1 1 0.05 1.0 1 0 0 0 5 5 5\n2 1 1 0.05 1.0 1 0 0 0 5 5 7".replace("\n2", "\n\n2"), "",
+     "line 14: the Atoms line has 0 values; atom_style fiberseg needs 12 values"),
+    ("second fix fiber/inertialess", None, FIX + "fix two all fiber/inertialess eta0 1.0\nrun 0\n",
+     "Fix move fiber/inertialess and fix two fiber/inertialess both act on 1 segments (groups all and all overlap)"),
     ("missing eta0", None, "fix move all fiber/inertialess scheme ab2\n", "needs the keyword eta0"),
     ("negative eta0", None, "fix move all fiber/inertialess eta0 -1\n", "eta0 = -1 is not allowed"),
     ("non-numeric eta0", None, "fix move all fiber/inertialess eta0 abc\n", "Expected floating point parameter"),
@@ -181,6 +192,8 @@ def main():
         ("loop", loop_data(d), "form a loop"),
         ("open joint", chain_data(d, [1, 1], [(1, 2)], gap=0.5, name="d5"), "joint 1 -> 2 is open by 0.5"),
         ("unjoined segment in a fiber", chain_data(d, [1, 1, 1], [(1, 2)], name="d6"), "only 2 of them are joined"),
+        ("bond to a missing atom", chain_data(d, [1, 1], [(1, 5)], name="d7"),
+         "line 20: bond 1 joins atom 5, which is not in the Atoms section"),
     ]
     for name, data, expected in topo:
         expect_error(res, name, JHEAD.format(data=data) + run, expected, d)
@@ -199,6 +212,30 @@ def main():
     rc, log = run_lmp(JHEAD.format(data=five).replace("comm_modify cutoff 12\n", "") + run, d, nprocs=2)
     res.check(rc == 0 and "communication cutoff set to 4.04" in log and "Loop time" in log,
               "2 ranks: the cutoff is raised to the reach of the fiber", log[-800:])
+
+    # pair_coeff ... file FILE SET
+    pot = HEAD.format(data=write_data(d, GOOD_ATOM)) + "special_bonds lj 0.0 1.0 1.0\npair_style fiber/friction\n"
+    with open(os.path.join(d, "bad.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\ncut scaled 900 20 0.5 20 0\nlaw squared 900 20 1 20 0\n"
+                "mu scaled 900 20 1 1 2\n")
+    with open(os.path.join(d, "short.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\nlong scaled 900 20 1 0 0\nshort scaled 900 20 1\n")
+    with open(os.path.join(d, "word.fiber"), "w") as f:
+        f.write("# DATE: 2024-01-01\nword scaled 900 x 1 0 0\n")
+    for name, coeff, expected in [
+            ("unknown set", "file switzer2003.fiber paper",
+             "has no set paper; its sets: switzer2003, switzer2003_frictionless"),
+            ("missing file", "file none.fiber switzer2003", "cannot open pair fiber/friction potential file none.fiber"),
+            ("file without set", "file switzer2003.fiber", "'file' takes a file, a set name"),
+            ("unknown keyword after the set", "file switzer2003.fiber switzer2003 mu 3", "keyword mu is unknown"),
+            ("cutoff not the style's", "file bad.fiber cut", "set cut: h_c = 0.5 is not the gap cutoff"),
+            ("unknown law", "file bad.fiber law", "set law: law squared is unknown"),
+            ("mu_k > mu_s", "file bad.fiber mu", "set mu: mu_s = 1, mu_k = 2 are not allowed"),
+            ("entry cut short", "file short.fiber long", "Incorrect format in pair fiber/friction potential file"),
+    ]:
+        expect_error(res, "pair_coeff " + name, pot + "pair_coeff * * " + coeff + "\n", expected, d)
+    expect_error(res, "pair_coeff not a number", pot + "pair_coeff * * file word.fiber word\n",
+                 "Not a valid floating-point number: 'x'", d)
 
     # ways to get the styles
     data = write_data(d, GOOD_ATOM)
