@@ -28,7 +28,7 @@ set_tests_properties(friction_validation PROPERTIES TIMEOUT 3600 LABELS validati
   ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 
 # the Python module (lammps_fiber) under Debian's interpreter
-foreach(t module builders)
+foreach(t module builders analysis)
   add_test(NAME python_${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
   set_tests_properties(python_${t} PROPERTIES TIMEOUT 600
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")

@@ -1,6 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Theory and post-processing for FIBER runs (numpy only; no LAMMPS needed).
 
+Also re-exported here: lammps_fiber.structure (pair distribution g(r) of fiber
+centres in a sheared cell, floc criterion), lammps_fiber.timeseries (time
+averages with block errors, steady-state detector) and lammps_fiber.fits
+(Bingham and power-law fits, N1, unit conversions, replicate statistics).
+
 Flow convention (MODEL.md 1.2): simple shear U = (gdot z, 0, 0); x = flow,
 z = gradient, y = vorticity. Spheroid aspect ratio r_e, fiber aspect ratio r_p.
 
@@ -259,3 +264,18 @@ def chain_effective_aspect_ratio(r_e, n_seg):
     without hydrodynamic interactions: r_eff^2 = r_e^2 + (N^2-1)(r_e^2+1) Y^A/(4 Y^C)."""
     s = spheroid_resistance(r_e)
     return math.sqrt(r_e ** 2 + 0.25 * (n_seg ** 2 - 1) * (r_e ** 2 + 1.0) * s.YA / s.YC)
+
+
+# ---------------------------------------------------------------------------
+# suspension analysis, one module per job, all reachable from here:
+# structure (g(r) of fiber centres, floc criterion), timeseries (block
+# errors, steady state, restart parts), fits (Bingham and power-law fits of
+# Fig. 9, N1 and the unit conversions of Fig. 7, replicate statistics)
+# ---------------------------------------------------------------------------
+
+from . import fits as _fits, structure as _structure, timeseries as _timeseries    # noqa: E402
+from .fits import *          # noqa: E402,F401,F403
+from .structure import *     # noqa: E402,F401,F403
+from .timeseries import *    # noqa: E402,F401,F403
+
+__all__ += _structure.__all__ + _timeseries.__all__ + _fits.__all__
