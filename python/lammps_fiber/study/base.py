@@ -1,0 +1,126 @@
+# SPDX-License-Identifier: GPL-2.0-only
+"""What every study shares: its options, the Study interface the figures
+implement, and helpers to make the suspension points of a figure."""
+
+from dataclasses import dataclass, field
+
+from .point import Point
+from .scene import FRICTION_RANGES, SuspensionScene
+
+__all__ = ["Options", "Study", "Table", "PAPER_STRAIN", "DEFAULT_DT", "CONTACTS", "ERRORS"]
+
+PAPER_STRAIN = 1500.0     # "after shearing for gamma = 1500" (Figs. 5-7, 10)
+DEFAULT_DT = 0.004        # dt gdot: eta_sp within 3e-4 of converged on the base scene (bench/README.md)
+
+CONTACTS = ("contacts: n_c = 2 N_c / N_fib, N_c = pairs with surface gap h < h_c = b (the gap "
+            "cutoff of the paper's law); n_c_loaded = 2 (sticking + sliding) / N_fib, the "
+            "contacts with friction rows (h < b/4 with the default friction range, h < b with "
+            "friction out to the gap cutoff; only mu_s > 0)")
+ERRORS = ("errors: 95 % confidence half-width over seeds (Student t) where a point has several "
+          "seeds, as the paper's error bars; else 1.96 x the blocking standard error of the time "
+          "mean (Flyvbjerg-Petersen, optimal block of Lee et al. 2011)")
+
+
+@dataclass
+class Options:
+    """Options of a study run (the command line's)."""
+    quick: bool = False
+    strain: float = None          # None: the study's (paper's or quick) strain
+    seeds: int = None             # None: the study's default
+    dt: float = None              # None: DEFAULT_DT (suspensions)
+    friction: str = "loaded"      # friction range, scene.FRICTION_RANGES
+    jobs: int = 1
+    out: str = None
+    resume: bool = False
+    overwrite: bool = False
+    exe: str = None
+    only: list = None             # point names (or prefixes) to run
+    window_from: float = None     # None: 1/3 (1/2 with --quick)
+    checkpoint: float = None      # strain between restart files
+    plot: bool = True
+    argv: list = field(default_factory=list)
+
+    def __post_init__(self):
+        if self.friction not in FRICTION_RANGES:
+            raise ValueError(f"friction range {self.friction!r} is unknown; allowed: "
+                             f"{', '.join(FRICTION_RANGES)}")
+
+    @property
+    def avg_from(self):
+        if self.window_from is not None:
+            return self.window_from
+        return 0.5 if self.quick else 1.0 / 3.0
+
+
+@dataclass
+class Table:
+    """One output table: file suffix ('' for FIG.csv), columns, rows, and
+    extra header lines."""
+    suffix: str
+    columns: list
+    rows: list
+    header: list = field(default_factory=list)
+
+
+class Study:
+    """A figure of the paper as a runnable study. Subclasses set name, title,
+    paper (the paper's result, one string per statement), quick_strain,
+    default_seeds, and implement points(), reduce(), plot() and checks()."""
+    name = ""
+    title = ""
+    paper = []
+    quick_strain = 5.0
+    paper_strain = PAPER_STRAIN
+    default_seeds = 1
+    uses_friction_range = False     # Figs. 4 and 6 are also run with friction out to h_c
+
+    def strain(self, opts):
+        if opts.strain is not None:
+            return opts.strain
+        return self.quick_strain if opts.quick else self.paper_strain
+
+    def seeds(self, opts):
+        if opts.quick:
+            return [1]
+        n = opts.seeds if opts.seeds is not None else self.default_seeds
+        return list(range(1, n + 1))
+
+    def dt(self, opts):
+        return opts.dt if opts.dt is not None else DEFAULT_DT
+
+    def tag(self, opts):
+        """Output name: FIG, or FIG_friction_gap for friction out to the gap cutoff."""
+        return self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
+
+    def checkpoint(self, opts):
+        if opts.checkpoint is not None:
+            return opts.checkpoint
+        s = self.strain(opts)
+        return s / 2.0 if opts.quick else min(50.0, s)
+
+    def suspension(self, opts, name, params, com=None, **scene):
+        """A suspension point with this study's strain, dt and friction range.
+        com: strain between samples of the fiber centres (default 1, quick 0.5)."""
+        sc = SuspensionScene(friction=opts.friction, **scene)
+        if com is None:
+            com = 0.5 if opts.quick else 1.0
+        params = dict(params)
+        params.setdefault("zeta", sc.zeta)
+        return Point(name, sc, self.strain(opts), self.dt(opts), sample=0.1, com=com,
+                     checkpoint=self.checkpoint(opts), params=params, exe=opts.exe)
+
+    # --- to implement -------------------------------------------------------
+    def points(self, opts):
+        raise NotImplementedError
+
+    def reduce(self, opts, points, results):
+        """Tables (list of Table) from the finished points' results
+        (dict name -> PointResult)."""
+        raise NotImplementedError
+
+    def plot(self, opts, tables, results, path):
+        raise NotImplementedError
+
+    def checks(self, opts, tables, results):
+        """[(ok, text)]: the trends a run of this length can show."""
+        return []

@@ -1,0 +1,102 @@
+# SPDX-License-Identifier: GPL-2.0-only
+"""Study outputs: the CSV files (a '#' header with the parameters, the strain
+and the FIBER version, then one row per point), the replicate statistics of
+rows that differ only by seed, and small plotting helpers for the paper's
+quoted numbers."""
+
+import csv
+import math
+import os
+import subprocess
+
+import numpy as np
+
+from .. import __version__, _repo_root, analysis
+
+__all__ = ["fiber_version", "write_csv", "read_csv", "combine_seeds", "paper_marker",
+           "setup_matplotlib", "fmt"]
+
+
+def fiber_version():
+    """lammps_fiber's version and, in a git checkout, the commit (+ 'dirty')."""
+    v = f"FIBER {__version__}"
+    try:
+        root = _repo_root()
+        c = subprocess.run(["git", "-C", root, "describe", "--always", "--dirty", "--abbrev=10"],
+                           capture_output=True, text=True, timeout=10)
+        if c.returncode == 0 and c.stdout.strip():
+            v += f" (git {c.stdout.strip()})"
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return v
+
+
+def fmt(v):
+    """A CSV cell: floats with 6 significant digits, nan as 'nan'."""
+    if isinstance(v, (bool, np.bool_)):
+        return str(int(v))
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return "nan" if not math.isfinite(v) else f"{float(v):.6g}"
+    return str(v)
+
+
+def write_csv(path, columns, rows, header_lines):
+    """Write rows (dicts) with the given columns; header_lines become '# ...'."""
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as fh:
+        for h in header_lines:
+            for line in str(h).splitlines():
+                fh.write(f"# {line}\n")
+        w = csv.writer(fh)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([fmt(r.get(c, float("nan"))) for c in columns])
+    os.replace(tmp, path)
+
+
+def read_csv(path):
+    """(header lines without '# ', rows as dicts of strings)."""
+    head, body = [], []
+    with open(path) as fh:
+        for line in fh:
+            (head if line.startswith("#") else body).append(line)
+    rows = list(csv.DictReader(body))
+    return [h[2:].rstrip("\n") for h in head], rows
+
+
+def combine_seeds(items, key, value):
+    """Group (params, result) items by key(params) and combine the replicates
+    of value(result) -> (mean, error). With several seeds the error is the
+    paper's: the 95 % confidence half-width of the replicate means (Student
+    t); with one seed, 1.96 times the blocking standard error of its time
+    mean. Returns {key: (mean, err95, n_seeds)}."""
+    groups = {}
+    for params, res in items:
+        groups.setdefault(key(params), []).append(value(res))
+    out = {}
+    for k, vals in groups.items():
+        means = [m for m, _ in vals]
+        if len(vals) > 1:
+            m, h, n = analysis.replicate_mean(means)
+        else:
+            m, e = vals[0]
+            m, h, n = m, 1.96 * e, 1
+        out[k] = (m, h, n)
+    return out
+
+
+def setup_matplotlib():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def paper_marker(ax, x, y, label=None, **kw):
+    """A number the paper quotes: a black star with a label."""
+    style = dict(marker="*", ms=13, color="gold", mec="k", ls="none", zorder=5)
+    style.update(kw)
+    ax.plot(np.atleast_1d(x), np.atleast_1d(y), label=label, **style)
