@@ -137,6 +137,11 @@ class PairDistribution:
         self.counts.append(2.0 * c)
         self.ideal.append(n * (n - 1) / vol * self.shell)
 
+    def expected_pairs(self):
+        """Ideal-gas pairs per bin summed over the frames: how many pairs a
+        homogeneous suspension puts in each bin (the statistics behind g)."""
+        return np.array(self.ideal).sum(axis=0) / 2.0 if self.ideal else np.zeros(len(self.shell))
+
     def result(self, nblocks=10):
         """(r_mid, g, g_err) over all frames added."""
         if not self.counts:

@@ -135,7 +135,7 @@ def time_average(t, x, window_from=1.0 / 3.0, detect=None):
     t_ss = float(t[start])
     t_lo = window_from * float(t[-1])
     t0 = max(t_lo, min(t_ss, 0.75 * float(t[-1])))
-    sel = t >= t0
+    sel = t >= t0 - 1e-9 * max(abs(float(t[-1])), 1.0)     # samples on the window's edge belong to it
     xs = x[sel]
     br = blocking_error(xs) if len(xs) >= 8 else None
     return TimeAverage(float(xs.mean()), float(br.error) if br else float("nan"), float(t[sel][0]),
