@@ -28,7 +28,7 @@ set_tests_properties(friction_validation PROPERTIES TIMEOUT 3600 LABELS validati
   ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 
 # the Python module (lammps_fiber) under Debian's interpreter
-foreach(t module builders analysis)
+foreach(t module builders analysis study)
   add_test(NAME python_${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${t}.py)
   set_tests_properties(python_${t} PROPERTIES TIMEOUT 600
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;OMP_NUM_THREADS=1")
@@ -46,3 +46,13 @@ add_test(NAME example_shapes COMMAND ${FIBER_PYTHON} run.py --strain 20 --no-plo
 add_test(NAME example_friction COMMAND ${FIBER_PYTHON} run.py --no-plot WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/friction)
 set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes example_friction PROPERTIES
   TIMEOUT 600 LABELS examples ENVIRONMENT "${FIBER_EXAMPLE_ENV}")
+
+# every study of the paper in --quick mode: reduced strain and set, one seed,
+# its checks of the trends a short run shows, and the CSV/PNG it writes
+# (about 2.5 min for all of them on one core)
+foreach(f fig4 fig5 fig6 fig7 fig8 fig9 fig10 fig11 fig12)
+  add_test(NAME study_${f} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_study_quick.py
+           ${f} ${CMAKE_BINARY_DIR}/studies_quick)
+  set_tests_properties(study_${f} PROPERTIES TIMEOUT 900 LABELS studies
+    ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1;MPLBACKEND=Agg")
+endforeach()

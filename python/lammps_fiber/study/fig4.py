@@ -19,6 +19,8 @@ SYSTEMS = {"rigid": ("straight rigid (N_seg 1)", 1, 0.0, None),
            "u0.1": (r"U, $\theta_{eq}$ 0.1", 5, 0.1, 0.05),
            "u0.3": (r"U, $\theta_{eq}$ 0.3", 5, 0.3, 0.05)}
 NL3 = [5.0, 10.0, 20.0, 30.0, 40.0]
+# <|theta_i - theta_eq|> the paper quotes for the runs of Fig. 4 (Sec. III A)
+PAPER_DTHETA = {"straight": 6e-4, "u0.1": 4.6e-3, "u0.3": 1.6e-2}
 MUS = [0.0, 20.0]
 
 
@@ -59,7 +61,10 @@ class Fig4(Study):
     def reduce(self, opts, points, results):
         rows = [r for _, r in combine(points, results,
                                       lambda p: (p["system"], p["nl3"], p["mu_s"]))]
-        cols = ["system", "nl3", "theta_eq", "n_seg", "mu_s", "eta_sp"] + COMMON_COLUMNS
+        for r in rows:
+            r["paper_mean_dtheta"] = PAPER_DTHETA.get(r["system"], float("nan"))
+        cols = (["system", "nl3", "theta_eq", "n_seg", "mu_s", "eta_sp"] + COMMON_COLUMNS
+                + ["paper_mean_dtheta"])
         return [Table("", cols, rows)]
 
     @staticmethod

@@ -70,7 +70,7 @@ class Fig7(Study):
             axs[1].errorbar(x, [r["n1_over_EY"] for r in rr], yerr=[r["n1_over_EY_err"] for r in rr],
                             marker="os^"[k], color=f"C{k}", capsize=3, label=lab)
             axs[2].plot(x, [r["mean_dtheta"] for r in rr], marker="os^"[k], color=f"C{k}", label=lab)
-        paper_marker(axs[2], PAPER_DTHETA[1], PAPER_DTHETA[2],
+        paper_marker(axs[2], PAPER_DTHETA[1], PAPER_DTHETA[2], color="C2",
                      label=r"paper: 0.086 at $3\times10^{-7}$, $r_p$ = 150")
         for ax, yl in zip(axs, (r"$\eta_{sp}$", r"$N_1/E_Y$", r"$\langle|\theta-\theta_{eq}|\rangle$")):
             ax.set_xscale("log")
@@ -78,7 +78,9 @@ class Fig7(Study):
             ax.set_ylabel(yl)
             ax.legend(fontsize=7, frameon=False)
         axs[0].set_yscale("log")
-        axs[1].set_yscale("symlog", linthresh=1e-9)
+        n1 = [r["n1_over_EY"] for r in rows]
+        if all(v > 0 for v in n1):
+            axs[1].set_yscale("log")
         axs[2].set_yscale("log")
         s = rows[0]["strain"]
         fig.suptitle(rf"Fig. 7: $\Phi$ = 0.003, U fibers $\theta_{{eq}}$ = 0.1, $\mu_s$ = 20; "

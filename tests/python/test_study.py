@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: GPL-2.0-only
+"""Tests of the study driver (python3 -m lammps_fiber.study): --help lists
+every study; an interrupted study continued with --resume gives the run of an
+uninterrupted one; existing points are neither overwritten nor mixed with
+another run; the CSV header names the version and the strain; the progress
+line stays off when the output is not a terminal. A plain script:
+
+    FIBER_BUILD_DIR=<build dir> PYTHONPATH=<repo>/python /usr/bin/python3 tests/python/test_study.py
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from harness import PY, SUB_ENV, TMP, check, main, run_sub, test
+
+import numpy as np
+
+from lammps_fiber import analysis
+from lammps_fiber.study import STUDIES
+from lammps_fiber.study.point import part_files
+from lammps_fiber.study.report import read_csv
+from lammps_fiber.study.scene import SERIES_COLUMNS
+
+# one U-fiber point of the quick fig6 set, five checkpoints over strain 5
+POINT = ["fig6", "--quick", "--only", "u_mu5", "--checkpoint", "1", "--no-plot"]
+
+
+def study(args, timeout=300):
+    return run_sub([PY, "-m", "lammps_fiber.study"] + args, timeout=timeout)
+
+
+def series(out):
+    d = os.path.join(out, "fig6", "u_mu5_s1")
+    return analysis.merge_parts([analysis.load_columns(f) for f in part_files(d, "series")]), d
+
+
+@test
+def test_help_lists_the_studies():
+    r = study(["--help"])
+    check("--help exits 0 and lists fig4 ... fig12 with the paper's results",
+          r.returncode == 0 and all(f"  {s} " in r.stdout for s in STUDIES) and "paper:" in r.stdout,
+          r.stderr[-300:])
+
+
+@test
+def test_resume_continues_an_interrupted_study():
+    a = os.path.join(TMP, "whole")
+    r = study(POINT + ["--out", a])
+    check("uninterrupted point runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
+    check("no carriage return in the output when it is not a terminal", "\r" not in r.stdout)
+    b = os.path.join(TMP, "broken")
+    proc = subprocess.Popen([PY, "-m", "lammps_fiber.study"] + POINT + ["--out", b], env=SUB_ENV,
+                            cwd=TMP, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    d = os.path.join(b, "fig6", "u_mu5_s1")
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        if os.path.isdir(d) and any(f.startswith("restart.") and f.endswith(".lmp") and f != "restart.tmp"
+                                    for f in os.listdir(d)):
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)          # as Ctrl-C: the driver stops its workers
+    out, _ = proc.communicate(timeout=60)
+    interrupted = not os.path.exists(os.path.join(d, "done.json"))
+    check("interrupting the driver (SIGINT) stops the point before its end", interrupted,
+          out[-400:])
+    check("the interrupted driver says how to continue (--resume)", "--resume" in out, out[-400:])
+    r = study(POINT + ["--out", b])
+    check("running again without --resume refuses to touch the points (exit 2)",
+          r.returncode == 2 and "--resume" in r.stderr, r.stderr[-300:])
+    r = study(POINT + ["--out", b, "--strain", "6", "--resume"])
+    check("--resume refuses a point directory that holds another run (exit 2)",
+          r.returncode == 2 and "different run" in r.stderr, r.stderr[-300:])
+    r = study(POINT + ["--out", b, "--resume"])
+    check("--resume finishes the study (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
+    sa, _ = series(a)
+    sb, db = series(b)
+    parts = len(part_files(db, "series"))
+    check("the resumed point ran in more than one part", parts >= 2, f"{parts} parts")
+    same_steps = sa.shape == sb.shape and np.array_equal(sa[:, 0], sb[:, 0])
+    check("resumed and uninterrupted runs have the same samples", same_steps, f"{sa.shape} {sb.shape}")
+    if same_steps:
+        # the trajectory continues bitwise from the restart file; only a
+        # sample at a checkpoint step differs, because there it comes from
+        # the set-up solve of the continued part instead of the last stage of
+        # the step (heun), by ~1e-6 relative
+        # the trajectory continues bitwise from the restart file; a sample at
+        # a checkpoint step comes from the set-up solve of the continued part
+        # instead of the last stage of the step (heun): state quantities agree
+        # to ~1e-6 relative there, and max_joint_gap (the drift of the last
+        # step before its projection) is round-off, as no step was taken
+        ck = int(round(1.0 / 0.004))
+        on_ck = (sa[:, 0] % ck) == 0
+        exact = np.array_equal(sa[~on_ck], sb[~on_ck])
+        cols = [j for j, c in enumerate(SERIES_COLUMNS) if c != "max_joint_gap"]
+        x, y = sa[on_ck][:, cols], sb[on_ck][:, cols]
+        rel = np.max(np.abs(x - y) / np.maximum(np.abs(x), 1e-12))
+        check("samples between checkpoints are bitwise equal", exact)
+        check("samples at checkpoints agree to 1e-4 relative (all but the step's joint drift)",
+              rel < 1e-4, f"{rel:.1e}")
+    ha, ra = read_csv(os.path.join(a, "fig6.csv"))
+    hb, rb = read_csv(os.path.join(b, "fig6.csv"))
+    check("the CSV header names the FIBER version, the strain and the window",
+          any(h.startswith("FIBER ") for h in ha) and any("strain per point 5" in h for h in ha)
+          and any("averages over strain" in h for h in ha), "\n".join(ha[:3]))
+    ea, eb = float(ra[0]["eta_sp"]), float(rb[0]["eta_sp"])
+    check("eta_sp of the resumed study equals the uninterrupted one (1e-5)",
+          abs(ea - eb) <= 1e-5 * abs(ea), f"{ea} {eb}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
