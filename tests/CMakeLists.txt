@@ -44,7 +44,8 @@ add_test(NAME example_orbit_nseg COMMAND ${FIBER_PYTHON} run.py --rp 75 150 --ns
 add_test(NAME example_shapes COMMAND ${FIBER_PYTHON} run.py --strain 20 --no-plot
          WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/shapes)
 add_test(NAME example_friction COMMAND ${FIBER_PYTHON} run.py --no-plot WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/friction)
-set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes example_friction PROPERTIES
+add_test(NAME example_suspension COMMAND ${FIBER_PYTHON} run.py WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/examples/suspension)
+set_tests_properties(example_jeffery example_rods example_orbit_nseg example_shapes example_friction example_suspension PROPERTIES
   TIMEOUT 600 LABELS examples ENVIRONMENT "${FIBER_EXAMPLE_ENV}")
 
 # every study of the paper in --quick mode: reduced strain and set, one seed,
