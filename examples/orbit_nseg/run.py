@@ -43,13 +43,10 @@ PAPER_TOL = {(75, 5): 0.1, (150, 5): 0.5}       # percentage points
 
 def closed_form(rp, nseg):
     """(r_e of a segment, r_eff of the chain, T gdot) of MODEL.md 3.4."""
-    r_e = RE_FACTOR * rp / nseg
-    r_eff = analysis.chain_effective_aspect_ratio(r_e, nseg)
-    return r_e, r_eff, float(analysis.jeffery_period_theory(r_eff))
+    return analysis.chain_period(rp, nseg, RE_FACTOR)
 
 
-def cox_period(rp):
-    return float(analysis.jeffery_period_theory(analysis.cox_equivalent_aspect_ratio(rp)))
+cox_period = analysis.cox_period
 
 
 def case_name(rp, nseg):

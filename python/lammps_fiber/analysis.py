@@ -33,6 +33,7 @@ __all__ = [
     "jeffery_period_theory", "jeffery_orbit", "orbit_constant", "zero_crossings",
     "period_from_crossings", "eta_sp_slender_body", "n1_slender_body",
     "slender_body_prefactor", "cox_equivalent_aspect_ratio", "chain_effective_aspect_ratio",
+    "chain_period", "cox_period",
     "load_columns", "load_dump", "nL3",
 ]
 
@@ -257,6 +258,21 @@ def n1_slender_body(nl3, r_p, p, lam=1.0, axis=None):
 def cox_equivalent_aspect_ratio(r_p):
     """Cox's equivalent ellipsoidal aspect ratio of a cylinder, 1.24 r_p / sqrt(ln r_p)."""
     return 1.24 * r_p / math.sqrt(math.log(r_p))
+
+
+def chain_period(r_p, n_seg, re_factor=0.7):
+    """(r_e of a segment, r_eff of the chain, T gdot) of a straight rigid chain of
+    n_seg segments of a fiber of aspect ratio r_p, segment spheroids
+    r_e = re_factor r_p / n_seg (MODEL.md 3.4; paper Appendix, Fig. 12)."""
+    r_e = re_factor * r_p / n_seg
+    r_eff = chain_effective_aspect_ratio(r_e, n_seg)
+    return r_e, r_eff, float(jeffery_period_theory(r_eff))
+
+
+def cox_period(r_p):
+    """Cox's (1971) orbit period T gdot = 2 pi (r_e + 1/r_e) of a cylinder of
+    aspect ratio r_p, r_e = 1.24 r_p / sqrt(ln r_p) (paper Eqs. A1-A2)."""
+    return float(jeffery_period_theory(cox_equivalent_aspect_ratio(r_p)))
 
 
 def chain_effective_aspect_ratio(r_e, n_seg):

@@ -91,6 +91,13 @@ def test_ideal_gas_g_is_one():
     z1 = (g1 - 1.0) / e1
     check("ideal gas, one frame of 2000 centres: |g - 1| < 4 Poisson sigma in every bin",
           np.all(np.abs(z1) < 4.0), f"max |z| = {np.abs(z1).max():.2f}")
+    pd = analysis.PairDistribution(edges)
+    for x in frames[:20]:
+        pd.add(x, H)
+    counted = np.array(pd.counts).sum() / 2.0
+    expected = pd.expected_pairs().sum()
+    check("ideal gas: pairs counted = ideal-gas expectation within 3 Poisson sigma",
+          abs(counted - expected) < 3.0 * math.sqrt(expected), f"{counted:.0f} vs {expected:.1f}")
     gf, ef = analysis.floc_g(frames, H, fiber_length=10.0)
     check("ideal gas is not flocculated (g(0.01 L) < 3)",
           not analysis.is_flocculated(gf), f"g(0.01 L) = {gf:.2f} +- {ef:.2f}")
@@ -314,6 +321,17 @@ def test_conversions_and_n1():
           abs(n1 - analysis.n1_slender_body(20.0, 75.0, p)) < 1e-14, f"{n1:.3e}")
     check("N1/E_Y = (N1/eta0 gdot)(eta0 gdot/E_Y)",
           abs(float(analysis.n1_over_EY(2.0, 150.0, 3.23e-4)) / (2.0 * 3.0e-7) - 1) < 2e-3)
+
+
+@test
+def test_chain_and_cox_periods():
+    # MODEL.md 3.4 table: (75, 5): 282.8 model vs 281.4 Cox (+0.52 %); (150, 5): 580.8 vs 522.2
+    _, _, t75 = analysis.chain_period(75.0, 5)
+    _, _, t150 = analysis.chain_period(150.0, 5)
+    check("chain and Cox periods of MODEL.md 3.4 (282.8/281.4, 580.8/522.2)",
+          abs(t75 - 282.8) < 0.05 and abs(analysis.cox_period(75.0) - 281.4) < 0.05
+          and abs(t150 - 580.8) < 0.05 and abs(analysis.cox_period(150.0) - 522.2) < 0.05,
+          f"{t75:.2f} {analysis.cox_period(75.0):.2f} {t150:.2f} {analysis.cox_period(150.0):.2f}")
 
 
 @test

@@ -13,7 +13,7 @@ FIG10.csv: one row per mu_s; fig10_gr.csv: the g(r) curves (bins of 0.02 L)."""
 import numpy as np
 
 from .base import Study, Table
-from .report import setup_matplotlib
+from .report import finish_figure, setup_matplotlib
 from .results import GR_BIN
 from .rows import COMMON_COLUMNS, combine
 
@@ -87,12 +87,8 @@ class Fig10(Study):
         ax.set_ylabel(r"$g(r)$")
         ax.set_ylim(0.0, None)
         ax.legend(fontsize=8, frameon=False)
-        s = rows[0]["strain"]
-        ax.set_title(rf"Fig. 10: helices (0.8, 0.7), $nL^3$ = 15, $S_{{eff}}$ = 0.05; strain {s:g}"
-                     rf"{' (quick)' if opts.quick else ''}", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, r"Fig. 10: helices (0.8, 0.7), $nL^3$ = 15, $S_{eff}$ = 0.05",
+                      ax=ax)
 
     def checks(self, opts, tables, results):
         rows = {r["mu_s"]: r for r in tables[0].rows}

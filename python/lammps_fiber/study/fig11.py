@@ -7,7 +7,7 @@ MODEL.md 6). The paper does not list its abscissae; the set here spans
 1/S_eff = 10 - 3000 around the floc threshold ~400 it quotes."""
 
 from .base import Study, Table
-from .report import setup_matplotlib
+from .report import finish_figure, setup_matplotlib
 from .rows import COMMON_COLUMNS, combine
 
 SYSTEMS = {"A": ("(A) helix, mu_s 20", 0.8, 0.7, 20.0),
@@ -69,12 +69,7 @@ class Fig11(Study):
         ax.set_xlabel(r"$1/S_{eff}$")
         ax.set_ylabel(r"$\eta_{sp}$")
         ax.legend(fontsize=8, frameon=False)
-        s = rows[0]["strain"]
-        ax.set_title(rf"Fig. 11: $nL^3$ = 15, $r_p$ = 75; strain {s:g}{' (quick)' if opts.quick else ''}",
-                     fontsize=9)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, r"Fig. 11: $nL^3$ = 15, $r_p$ = 75", ax=ax)
 
     def checks(self, opts, tables, results):
         rows = {(r["system"], r["inv_seff"]): r for r in tables[0].rows}

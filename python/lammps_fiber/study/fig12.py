@@ -23,13 +23,10 @@ PERIODS = 2.0
 
 def closed_form(rp, nseg):
     """(r_e, r_eff, T gdot) of a rigid straight chain (MODEL.md 3.4)."""
-    r_e = RE_FACTOR * rp / nseg
-    r_eff = analysis.chain_effective_aspect_ratio(r_e, nseg)
-    return r_e, r_eff, float(analysis.jeffery_period_theory(r_eff))
+    return analysis.chain_period(rp, nseg, RE_FACTOR)
 
 
-def cox_period(rp):
-    return float(analysis.jeffery_period_theory(analysis.cox_equivalent_aspect_ratio(rp)))
+cox_period = analysis.cox_period
 
 
 class Fig12(Study):

@@ -10,8 +10,8 @@ contacts have friction."""
 import math
 
 from .base import Study, Table
-from .report import setup_matplotlib
-from .rows import COMMON_COLUMNS, combine
+from .report import finish_figure, setup_matplotlib
+from .rows import columns, combine
 
 # name -> (label, N_seg, theta_eq, S_eff)
 SYSTEMS = {"rigid": ("straight rigid (N_seg 1)", 1, 0.0, None),
@@ -63,8 +63,8 @@ class Fig4(Study):
                                       lambda p: (p["system"], p["nl3"], p["mu_s"]))]
         for r in rows:
             r["paper_mean_dtheta"] = PAPER_DTHETA.get(r["system"], float("nan"))
-        cols = (["system", "nl3", "theta_eq", "n_seg", "mu_s", "eta_sp"] + COMMON_COLUMNS
-                + ["paper_mean_dtheta"])
+        cols = columns(["system", "nl3", "theta_eq", "n_seg", "mu_s", "eta_sp"],
+                       {"eta_sp_err": ["eta_sp_sb"], "mean_dtheta": ["paper_mean_dtheta"]})
         return [Table("", cols, rows)]
 
     @staticmethod
@@ -118,14 +118,9 @@ class Fig4(Study):
         bx.set_xlabel(r"$nL^3$")
         bx.set_ylabel(r"ratio of $\eta_{sp}$")
         bx.legend(fontsize=7, frameon=False)
-        s = rows[0]["strain"]
         fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff"
-        fig.suptitle(rf"Fig. 4: $r_p$ = 75, $S_{{eff}}$ = 0.05 (flexible), open: $\mu_s$ = 0, "
-                     rf"filled: $\mu_s$ = 20{fr}; strain {s:g}{' (quick)' if opts.quick else ''}",
-                     fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, rf"Fig. 4: $r_p$ = 75, $S_{{eff}}$ = 0.05 (flexible), "
+                      rf"open: $\mu_s$ = 0, filled: $\mu_s$ = 20{fr}")
 
     def checks(self, opts, tables, results):
         rows = tables[0].rows

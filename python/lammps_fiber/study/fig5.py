@@ -4,8 +4,8 @@ against their equilibrium bend theta_eq, (N_seg, r_p, nL^3, S_eff, phi_eq,
 mu_s) = (5, 75, 20, 0.05, 0, 20), after strain 1500."""
 
 from .base import Study, Table
-from .report import paper_marker, setup_matplotlib
-from .rows import COMMON_COLUMNS, combine
+from .report import finish_figure, paper_marker, setup_matplotlib
+from .rows import columns, combine
 
 THETAS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]
 PAPER_NC = {0.0: 0.03, 0.3: 1.12}       # <n_c>_ss quoted in the text
@@ -35,7 +35,7 @@ class Fig5(Study):
         rows = [r for _, r in combine(points, results, lambda p: p["theta_eq"])]
         for r in rows:
             r["paper_n_c"] = PAPER_NC.get(r["theta_eq"], float("nan"))
-        cols = ["theta_eq", "eta_sp"] + COMMON_COLUMNS[:4] + ["paper_n_c"] + COMMON_COLUMNS[4:]
+        cols = columns(["theta_eq", "eta_sp"], {"n_c": ["paper_n_c"]})
         return [Table("", cols, rows)]
 
     def plot(self, opts, tables, results, path):
@@ -61,12 +61,8 @@ class Fig5(Study):
         bx.set_xlabel(r"$\theta_{eq}$")
         bx.set_ylabel(r"$\langle n_c\rangle$ (contacts per fiber)")
         bx.legend(fontsize=8, frameon=False)
-        s = rows[0]["strain"]
-        fig.suptitle(rf"Fig. 5: U-shaped fibers, $N_{{seg}}$ = 5, $r_p$ = 75, $nL^3$ = 20, $S_{{eff}}$ = 0.05, "
-                     rf"$\mu_s$ = 20; strain {s:g}{' (quick)' if opts.quick else ''}", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, r"Fig. 5: U-shaped fibers, $N_{seg}$ = 5, $r_p$ = 75, "
+                      r"$nL^3$ = 20, $S_{eff}$ = 0.05, $\mu_s$ = 20")
 
     def checks(self, opts, tables, results):
         rows = {r["theta_eq"]: r for r in tables[0].rows}
@@ -74,7 +70,8 @@ class Fig5(Study):
         if 0.0 in rows and 0.3 in rows:
             a, b = rows[0.0]["n_c"], rows[0.3]["n_c"]
             # bent fibers sweep more volume and turn over sooner (paper Sec.
-            # III A): contacts rise from the first strain units on
+            # III A): contacts rise from the first strain units on (quick
+            # set, seeds 1-3: 4.4-6.9x)
             out.append((b > 2.0 * a, f"<n_c> rises from theta_eq 0 to 0.3 more than twofold "
                                      f"({a:.3f} -> {b:.3f}; paper at steady state 0.03 -> 1.12)"))
         return out

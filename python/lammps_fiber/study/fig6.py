@@ -5,8 +5,8 @@ U-shaped (theta_eq, phi_eq) = (0.1, 0) and helical (0.8, 0.7) fibers,
 with --friction-range gap (friction out to the gap cutoff)."""
 
 from .base import Study, Table
-from .report import paper_marker, setup_matplotlib
-from .rows import COMMON_COLUMNS, combine
+from .report import finish_figure, paper_marker, setup_matplotlib
+from .rows import columns, combine
 
 SHAPES = {"u": ("U", 0.1, 0.0), "helix": ("helix", 0.8, 0.7)}
 MUS = [0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0]
@@ -40,8 +40,7 @@ class Fig6(Study):
         rows = [r for _, r in combine(points, results, lambda p: (p["shape"], p["mu_s"]))]
         for r in rows:
             r["paper_n_c"] = PAPER_NC.get((r["shape"], r["mu_s"]), float("nan"))
-        cols = (["shape", "theta_eq", "phi_eq", "mu_s", "eta_sp"] + COMMON_COLUMNS[:5]
-                + ["paper_n_c"] + COMMON_COLUMNS[5:])
+        cols = columns(["shape", "theta_eq", "phi_eq", "mu_s", "eta_sp"], {"n_c": ["paper_n_c"]})
         return [Table("", cols, rows)]
 
     def plot(self, opts, tables, results, path):
@@ -71,13 +70,9 @@ class Fig6(Study):
             x.legend(fontsize=7, frameon=False)
         ax.set_ylabel(r"$\eta_{sp}$")
         bx.set_ylabel(r"$\langle n_c\rangle$")
-        s = rows[0]["strain"]
         fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff"
-        fig.suptitle(rf"Fig. 6: $N_{{seg}}$ = 5, $r_p$ = 75, $nL^3$ = 20, $S_{{eff}}$ = 0.05{fr}; "
-                     rf"strain {s:g}{' (quick)' if opts.quick else ''}", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows,
+                      rf"Fig. 6: $N_{{seg}}$ = 5, $r_p$ = 75, $nL^3$ = 20, $S_{{eff}}$ = 0.05{fr}")
 
     def checks(self, opts, tables, results):
         rows = {(r["shape"], r["mu_s"]): r for r in tables[0].rows}
@@ -94,13 +89,15 @@ class Fig6(Study):
             u, h = rows.get(("u", mu)), rows.get(("helix", mu))
             if u and h:
                 # compact helices turn over within ~10 strain units, the nearly
-                # straight U aligns with the flow (examples/friction)
+                # straight U aligns with the flow (examples/friction); seeds
+                # 1-3 of the quick set: 4.1-8.8x
                 out.append((h["n_c"] > 2.0 * u["n_c"],
                             f"mu_s {mu:g}: helices have more than twice the contacts of U fibers "
                             f"({h['n_c']:.3f} vs {u['n_c']:.3f})"))
         top = max(m for _, m in rows)
         h0, ht = rows.get(("helix", 0.0)), rows.get(("helix", top))
         if h0 and ht and top >= 5.0:
+            # sticking contacts lock helices into clusters (quick set, seeds 1-3: 2.6-3.8x)
             out.append((ht["eta_sp"] > 2.0 * h0["eta_sp"],
                         f"helix: mu_s {top:g} raises eta_sp more than twofold over mu_s 0 "
                         f"({h0['eta_sp']:.3f} -> {ht['eta_sp']:.3f}; the paper's much larger rise)"))

@@ -11,7 +11,7 @@ import math
 
 from .. import analysis
 from .base import Study, Table
-from .report import paper_marker, setup_matplotlib
+from .report import finish_figure, paper_marker, setup_matplotlib
 from .rows import COMMON_COLUMNS, combine
 
 RPS = [75.0, 100.0, 150.0]
@@ -82,12 +82,8 @@ class Fig7(Study):
         if all(v > 0 for v in n1):
             axs[1].set_yscale("log")
         axs[2].set_yscale("log")
-        s = rows[0]["strain"]
-        fig.suptitle(rf"Fig. 7: $\Phi$ = 0.003, U fibers $\theta_{{eq}}$ = 0.1, $\mu_s$ = 20; "
-                     rf"strain {s:g}{' (quick)' if opts.quick else ''}", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows,
+                      r"Fig. 7: $\Phi$ = 0.003, U fibers $\theta_{eq}$ = 0.1, $\mu_s$ = 20")
 
     def checks(self, opts, tables, results):
         out = []

@@ -8,8 +8,8 @@ have to be digitised from the original); the figure marks the paper's
 statements about them instead."""
 
 from .base import Study, Table
-from .report import setup_matplotlib
-from .rows import COMMON_COLUMNS, combine
+from .report import finish_figure, setup_matplotlib
+from .rows import columns, combine
 
 SYSTEMS = {"rigid": ("rigid rods (N_seg 1)", 1, 0.0, None),
            "straight": ("straight flexible, S_eff 0.7", 5, 0.0, 0.7),
@@ -45,7 +45,8 @@ class Fig8(Study):
 
     def reduce(self, opts, points, results):
         rows = [r for _, r in combine(points, results, lambda p: (p["system"], p["nl3"]))]
-        cols = ["system", "nl3", "n_seg", "theta_eq", "seff", "mu_s", "eta_sp"] + COMMON_COLUMNS
+        cols = columns(["system", "nl3", "n_seg", "theta_eq", "seff", "mu_s", "eta_sp"],
+                       {"eta_sp_err": ["eta_sp_sb"]})
         return [Table("", cols, rows)]
 
     def plot(self, opts, tables, results, path):
@@ -79,12 +80,7 @@ class Fig8(Study):
         bx.set_xlabel(r"$nL^3$")
         bx.set_ylabel(r"$\eta_{sp}$ / $\eta_{sp}$(rigid rods)")
         bx.legend(fontsize=8, frameon=False)
-        s = rows[0]["strain"]
-        fig.suptitle(rf"Fig. 8: $r_p$ = 35, $\mu_s$ = 20; strain {s:g}{' (quick)' if opts.quick else ''}",
-                     fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, r"Fig. 8: $r_p$ = 35, $\mu_s$ = 20")
 
     def checks(self, opts, tables, results):
         rows = {(r["system"], r["nl3"]): r for r in tables[0].rows}

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import analysis
 from .base import Study, Table
-from .report import setup_matplotlib
+from .report import finish_figure, setup_matplotlib
 from .rows import COMMON_COLUMNS, combine
 
 PHIS = [0.002, 0.003, 0.005, 0.007, 0.01]
@@ -143,12 +143,7 @@ class Fig9(Study):
         bx.set_xlabel(r"$\Phi$")
         bx.set_ylabel(r"$\sigma_0 L^4/E_YI$")
         bx.legend(fontsize=7, frameon=False)
-        s = rows[0]["strain"]
-        fig.suptitle(rf"Fig. 9: U fibers $\theta_{{eq}}$ = 0.1, $r_p$ = 75, $\mu_s$ = 20; "
-                     rf"strain {s:g}{' (quick)' if opts.quick else ''}", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        finish_figure(fig, path, opts, rows, r"Fig. 9: U fibers $\theta_{eq}$ = 0.1, $r_p$ = 75, $\mu_s$ = 20")
 
     def checks(self, opts, tables, results):
         rows, stress = tables[0].rows, tables[1].rows

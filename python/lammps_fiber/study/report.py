@@ -14,7 +14,7 @@ import numpy as np
 from .. import __version__, _repo_root, analysis
 
 __all__ = ["fiber_version", "write_csv", "read_csv", "combine_seeds", "paper_marker",
-           "setup_matplotlib", "fmt"]
+           "setup_matplotlib", "finish_figure", "fmt"]
 
 
 def fiber_version():
@@ -100,3 +100,17 @@ def paper_marker(ax, x, y, label=None, **kw):
     style = dict(marker="*", ms=13, color="gold", mec="k", ls="none", zorder=5)
     style.update(kw)
     ax.plot(np.atleast_1d(x), np.atleast_1d(y), label=label, **style)
+
+
+def finish_figure(fig, path, opts, rows, title, ax=None):
+    """Title the figure with the strain of its rows (and '(quick)'), save it
+    to path and close it; ax: title that axes instead of the whole figure."""
+    import matplotlib.pyplot as plt
+    text = rf"{title}; strain {rows[0]['strain']:g}{' (quick)' if opts.quick else ''}"
+    if ax is not None:
+        ax.set_title(text, fontsize=9)
+    else:
+        fig.suptitle(text, fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

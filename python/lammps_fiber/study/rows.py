@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import analysis
 
-__all__ = ["point_values", "combine", "COMMON_COLUMNS", "FLOC_MIN_PAIRS", "FLOC_NOTE"]
+__all__ = ["point_values", "combine", "columns", "COMMON_COLUMNS", "FLOC_MIN_PAIRS", "FLOC_NOTE"]
 
 FLOC_MIN_PAIRS = 10.0
 FLOC_NOTE = ("floc: 1 if g(0.01 L) >= 3 (Schmid et al. 2000), g(0.01 L) taken over r < 0.02 L and "
@@ -16,10 +16,20 @@ FLOC_NOTE = ("floc: 1 if g(0.01 L) >= 3 (Schmid et al. 2000), g(0.01 L) taken ov
              f"{FLOC_MIN_PAIRS:g} pairs there (too few fibers x frames to decide)")
 
 # what every suspension row carries after the study's own columns
-COMMON_COLUMNS = ["eta_sp_err", "eta_sp_sb", "n1", "n1_err", "n_c", "n_c_loaded", "sticking_per_fiber",
+COMMON_COLUMNS = ["eta_sp_err", "n1", "n1_err", "n_c", "n_c_loaded", "sticking_per_fiber",
                   "mean_dtheta", "g_001L", "g_001L_err", "floc", "largest_cluster_frac",
                   "strain", "window_from", "window_to", "steady", "seeds", "n_fibers",
                   "zeta", "nl3_actual", "cost_s_per_strain"]
+
+def columns(first, after=None):
+    """The study's own columns, then COMMON_COLUMNS with extra columns placed
+    after the named ones (after: {common column: [extra columns]})."""
+    out = list(first)
+    for c in COMMON_COLUMNS:
+        out.append(c)
+        out += (after or {}).get(c, [])
+    return out
+
 
 # quantities combined over seeds: (name, error name or None)
 _COMBINED = [("eta_sp", "eta_sp_err"), ("n1", "n1_err"), ("n_c", None), ("n_c_loaded", None),
