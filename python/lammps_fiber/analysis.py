@@ -1,6 +1,11 @@
 # SPDX-License-Identifier: GPL-2.0-only
 """Theory and post-processing for FIBER runs (numpy only; no LAMMPS needed).
 
+Also re-exported here: lammps_fiber.structure (pair distribution g(r) of fiber
+centres in a sheared cell, floc criterion), lammps_fiber.timeseries (time
+averages with block errors, steady-state detector) and lammps_fiber.fits
+(Bingham and power-law fits, N1, unit conversions, replicate statistics).
+
 Flow convention (MODEL.md 1.2): simple shear U = (gdot z, 0, 0); x = flow,
 z = gradient, y = vorticity. Spheroid aspect ratio r_e, fiber aspect ratio r_p.
 
@@ -28,6 +33,7 @@ __all__ = [
     "jeffery_period_theory", "jeffery_orbit", "orbit_constant", "zero_crossings",
     "period_from_crossings", "eta_sp_slender_body", "n1_slender_body",
     "slender_body_prefactor", "cox_equivalent_aspect_ratio", "chain_effective_aspect_ratio",
+    "chain_period", "cox_period",
     "load_columns", "load_dump", "nL3",
 ]
 
@@ -254,8 +260,38 @@ def cox_equivalent_aspect_ratio(r_p):
     return 1.24 * r_p / math.sqrt(math.log(r_p))
 
 
+def chain_period(r_p, n_seg, re_factor=0.7):
+    """(r_e of a segment, r_eff of the chain, T gdot) of a straight rigid chain of
+    n_seg segments of a fiber of aspect ratio r_p, segment spheroids
+    r_e = re_factor r_p / n_seg (MODEL.md 3.4; paper Appendix, Fig. 12)."""
+    r_e = re_factor * r_p / n_seg
+    r_eff = chain_effective_aspect_ratio(r_e, n_seg)
+    return r_e, r_eff, float(jeffery_period_theory(r_eff))
+
+
+def cox_period(r_p):
+    """Cox's (1971) orbit period T gdot = 2 pi (r_e + 1/r_e) of a cylinder of
+    aspect ratio r_p, r_e = 1.24 r_p / sqrt(ln r_p) (paper Eqs. A1-A2)."""
+    return float(jeffery_period_theory(cox_equivalent_aspect_ratio(r_p)))
+
+
 def chain_effective_aspect_ratio(r_e, n_seg):
     """Effective Jeffery aspect ratio of a straight rigid chain of n_seg spheroids
     without hydrodynamic interactions: r_eff^2 = r_e^2 + (N^2-1)(r_e^2+1) Y^A/(4 Y^C)."""
     s = spheroid_resistance(r_e)
     return math.sqrt(r_e ** 2 + 0.25 * (n_seg ** 2 - 1) * (r_e ** 2 + 1.0) * s.YA / s.YC)
+
+
+# ---------------------------------------------------------------------------
+# suspension analysis, one module per job, all reachable from here:
+# structure (g(r) of fiber centres, floc criterion), timeseries (block
+# errors, steady state, restart parts), fits (Bingham and power-law fits of
+# Fig. 9, N1 and the unit conversions of Fig. 7, replicate statistics)
+# ---------------------------------------------------------------------------
+
+from . import fits as _fits, structure as _structure, timeseries as _timeseries    # noqa: E402
+from .fits import *          # noqa: E402,F401,F403
+from .structure import *     # noqa: E402,F401,F403
+from .timeseries import *    # noqa: E402,F401,F403
+
+__all__ += _structure.__all__ + _timeseries.__all__ + _fits.__all__
