@@ -1,15 +1,16 @@
 // SPDX-License-Identifier: GPL-2.0-only
 // Block-tridiagonal SPD systems W x = b, the joint system of one fiber
-// (MODEL.md 2.5, 7.2): block Cholesky W = L L^T with L block lower
-// bidiagonal, kept so that more right-hand sides can be solved later
-// (iterative refinement, Schur complements of contact rows). Block size B = 3
-// (ball joints) or 6 (with the compliant hinge rows). LAMMPS-free.
+// (MODEL.md 2.5, 7.2): block LDL^T factorisation, kept so that more
+// right-hand sides can be solved later (iterative refinement, Schur
+// complements of contact rows). Block size B = 3 (ball joints) or 6 (with the
+// compliant hinge rows). LAMMPS-free.
 //
-// Cost per block (B = 6): factor 36 + 126 + 126 multiply-adds (pivot
-// Cholesky, coupling Z, pivot update), solve 2 x 57. The loops have
-// compile-time bounds and plain arrays, so they unroll completely: Eigen's
-// general kernels (LLT, triangular solves of dynamic or 6x6 size) dispatch to
-// blocked code that is several times slower at this size.
+// Cost per block (B = 6): factor 36 + 126 + 216 multiply-adds (pivot LDL^T,
+// coupling Z, pivot update with vector rows), solve 2 x (57 + 6). The loops
+// have compile-time bounds and plain arrays, so they unroll completely:
+// Eigen's general kernels (LLT, triangular solves of dynamic or 6x6 size)
+// dispatch to blocked code that is several times slower at this size, and
+// LDL^T takes the square roots off the sequential chain of each pivot.
 #ifndef FIBER_BLOCK_TRIDIAGONAL_H
 #define FIBER_BLOCK_TRIDIAGONAL_H
 
@@ -33,23 +34,27 @@ template <int B> struct BlockTridiagonal {
   int size() const { return static_cast<int>(diag.size()); }
 };
 
-// Cholesky factor A = L L^T of one SPD pivot block (its lower triangle is
-// read), with the inverse diagonal
+// LDL^T factor A = L D L^T of one SPD pivot block (its lower triangle is
+// read): L unit lower triangular, D > 0 diagonal, kept as 1/D. No square
+// roots: the sequential chain of a 6x6 pivot is six divisions only.
 template <int B> struct PivotFactor {
   double L[B][B];
-  double inv[B];
+  double inv[B];    // 1/D
 
   bool compute(const Block<B> &A)
   {
+    double dl[B];    // D_k L_jk of the current row j
     for (int j = 0; j < B; j++) {
       double d = A(j, j);
-      for (int k = 0; k < j; k++) d -= L[j][k] * L[j][k];
+      for (int k = 0; k < j; k++) {
+        dl[k] = L[j][k] / inv[k];
+        d -= L[j][k] * dl[k];
+      }
       if (!(d > 0.0)) return false;
-      L[j][j] = std::sqrt(d);
-      inv[j] = 1.0 / L[j][j];
+      inv[j] = 1.0 / d;
       for (int i = j + 1; i < B; i++) {
         double v = A(i, j);
-        for (int k = 0; k < j; k++) v -= L[i][k] * L[j][k];
+        for (int k = 0; k < j; k++) v -= L[i][k] * dl[k];
         L[i][j] = v * inv[j];
       }
     }
@@ -58,29 +63,37 @@ template <int B> struct PivotFactor {
   // x <- L^-1 x
   template <class V> void forward(V &&x) const
   {
-    for (int i = 0; i < B; i++) {
+    for (int i = 1; i < B; i++) {
       double v = x[i];
       for (int k = 0; k < i; k++) v -= L[i][k] * x[k];
-      x[i] = v * inv[i];
+      x[i] = v;
     }
   }
   // x <- L^-T x
   template <class V> void backward(V &&x) const
   {
-    for (int i = B - 1; i >= 0; i--) {
+    for (int i = B - 2; i >= 0; i--) {
       double v = x[i];
       for (int k = i + 1; k < B; k++) v -= L[k][i] * x[k];
-      x[i] = v * inv[i];
+      x[i] = v;
     }
+  }
+  // x <- D^-1 x
+  template <class V> void scale(V &&x) const
+  {
+    for (int i = 0; i < B; i++) x[i] *= inv[i];
   }
 };
 
-// The factor of a block-tridiagonal W: pivot factors L_j (L_j L_j^T =
-// W_jj - Z_j^T Z_j) and couplings Z_j = L_(j-1)^-1 W_(j,j-1)^T, j >= 1 (the
-// block L_(j,j-1) of the Cholesky factor is Z_j^T)
+// The factor of a block-tridiagonal W, W = L D L^T with L unit lower
+// (block bidiagonal times the pivots' L_j) and D diagonal: the pivot factors
+// L_j D_j L_j^T = W_jj - Z_j^T D_(j-1)^-1 Z_j and the couplings
+// Z_j = L_(j-1)^-1 W_(j,j-1)^T, j >= 1. Z is stored by rows: the forward
+// substitution and the update work on whole rows at once (independent
+// columns: vector instructions and no dependency stalls).
 template <int B> struct TridiagonalFactor {
   PivotFactor<B> pivot;
-  Block<B> Z;
+  Eigen::Matrix<double, B, B, Eigen::RowMajor> Z;
 };
 
 // Factorises W (n blocks) into f[0..n-1]; false if W is not positive definite
@@ -89,43 +102,71 @@ bool factor_block_tridiagonal(int n, const Block<B> *diag, const Block<B> *lower
 {
   if (!f[0].pivot.compute(diag[0])) return false;
   Block<B> D;
+  Eigen::Matrix<double, B, B, Eigen::RowMajor> ZD;
   for (int j = 1; j < n; j++) {
-    Block<B> &Z = f[j].Z;
+    auto &Z = f[j].Z;
     const PivotFactor<B> &P = f[j - 1].pivot;
-    for (int c = 0; c < B; c++) {    // column c of Z: L^-1 (row c of W_(j,j-1))
-      for (int i = 0; i < B; i++) {
-        double v = lower[j](c, i);
-        for (int k = 0; k < i; k++) v -= P.L[i][k] * Z(k, c);
-        Z(i, c) = v * P.inv[i];
-      }
+    // row i of Z: (column i of W_(j,j-1))^T - sum_k<i L_ik Z_k
+    for (int i = 0; i < B; i++) {
+      Eigen::Matrix<double, 1, B> r = lower[j].col(i).transpose();
+      for (int k = 0; k < i; k++) r -= P.L[i][k] * Z.row(k);
+      Z.row(i) = r;
+      ZD.row(i) = r * P.inv[i];
     }
-    for (int c = 0; c < B; c++)
-      for (int r = c; r < B; r++) {
-        double v = diag[j](r, c);
-        for (int k = 0; k < B; k++) v -= Z(k, r) * Z(k, c);
-        D(r, c) = v;
-      }
+    D = diag[j];
+    D.noalias() -= Z.transpose() * ZD;
     if (!f[j].pivot.compute(D)) return false;
   }
   return true;
 }
 
 // x = W^-1 b in place of b (n B-blocks stored contiguously from x), with the
-// factor of factor_block_tridiagonal
+// factor of factor_block_tridiagonal:
+//   forward  w_j = L_j^-1 (b_j - Z_j^T D_(j-1)^-1 w_(j-1))
+//   backward x_j = L_j^-T (D_j^-1 w_j - Z_(j+1) x_(j+1))
 template <int B> void solve_block_tridiagonal(int n, const TridiagonalFactor<B> *f, double *x)
 {
   using Map = Eigen::Map<BlockVec<B>>;
-  // forward: y_j = L_j^-1 (b_j - Z_j^T y_(j-1)); backward: x_j = L_j^-T (y_j - Z_(j+1) x_(j+1))
+  BlockVec<B> t;
   f[0].pivot.forward(Map(x));
   for (int j = 1; j < n; j++) {
-    Map(x + B * j).noalias() -= f[j].Z.transpose() * Map(x + B * (j - 1));
+    t = Map(x + B * (j - 1));
+    f[j - 1].pivot.scale(t);
+    Map(x + B * j).noalias() -= f[j].Z.transpose() * t;
     f[j].pivot.forward(Map(x + B * j));
   }
+  f[n - 1].pivot.scale(Map(x + B * (n - 1)));
   f[n - 1].pivot.backward(Map(x + B * (n - 1)));
   for (int j = n - 2; j >= 0; j--) {
-    Map(x + B * j).noalias() -= f[j + 1].Z * Map(x + B * (j + 1));
-    f[j].pivot.backward(Map(x + B * j));
+    Map xj(x + B * j);
+    xj.noalias() -= f[j + 1].Z * Map(x + B * (j + 1));
+    f[j].pivot.scale(xj);
+    f[j].pivot.backward(xj);
   }
+}
+
+// the forward sweep alone, w = L^-1 x, for x zero before block j0 (so is w):
+// B^T W^-1 B = w^T D^-1 w (weighted_dot) needs nothing more
+template <int B> void forward_block_tridiagonal(int n, const TridiagonalFactor<B> *f, double *x, int j0)
+{
+  using Map = Eigen::Map<BlockVec<B>>;
+  BlockVec<B> t;
+  f[j0].pivot.forward(Map(x + B * j0));
+  for (int j = j0 + 1; j < n; j++) {
+    t = Map(x + B * (j - 1));
+    f[j - 1].pivot.scale(t);
+    Map(x + B * j).noalias() -= f[j].Z.transpose() * t;
+    f[j].pivot.forward(Map(x + B * j));
+  }
+}
+
+// u^T D^-1 v of two forward sweeps
+template <int B> double weighted_dot(int n, const TridiagonalFactor<B> *f, const double *u, const double *v)
+{
+  double s = 0.0;
+  for (int j = 0; j < n; j++)
+    for (int i = 0; i < B; i++) s += u[B * j + i] * f[j].pivot.inv[i] * v[B * j + i];
+  return s;
 }
 
 template <int B> void solve_block_tridiagonal(int n, const TridiagonalFactor<B> *f, BlockVec<B> *b)

@@ -24,61 +24,74 @@ void LinkPieces::set(const Eigen::Vector3d &axis, double l, const SegmentMobilit
 
 namespace {
 
-// M(r0.., c0..) += s (a 1 + c pp) in the 3x3 block at (r0, c0)
-template <class Mat> inline void add_axial(Mat &M, int r0, int c0, double a, double c, const Eigen::Vector3d &p)
+// the 6 products of the axis p: xx yy zz xy xz yz
+struct AxisProducts {
+  double v[6];
+  explicit AxisProducts(const Eigen::Vector3d &p) :
+      v{p[0] * p[0], p[1] * p[1], p[2] * p[2], p[0] * p[1], p[0] * p[2], p[1] * p[2]}
+  {
+  }
+};
+
+// block (r0, c0) = (a1 + a2) 1 + c1 p1p1 + c2 p2p2 (symmetric)
+template <class Mat>
+inline void set_axial(Mat &M, int r0, int c0, double a1, double c1, const AxisProducts &q1, double a2, double c2,
+                      const AxisProducts &q2)
 {
+  const double *u = q1.v, *w = q2.v, a = a1 + a2;
+  M(r0, c0) = a + c1 * u[0] + c2 * w[0];
+  M(r0 + 1, c0 + 1) = a + c1 * u[1] + c2 * w[1];
+  M(r0 + 2, c0 + 2) = a + c1 * u[2] + c2 * w[2];
+  M(r0, c0 + 1) = M(r0 + 1, c0) = c1 * u[3] + c2 * w[3];
+  M(r0, c0 + 2) = M(r0 + 2, c0) = c1 * u[4] + c2 * w[4];
+  M(r0 + 1, c0 + 2) = M(r0 + 2, c0 + 1) = c1 * u[5] + c2 * w[5];
+}
+
+// block (r0, c0) = [v]x, and at (c0, r0) its transpose (mirror = true) or
+// the same block again
+template <class Mat> inline void set_cross(Mat &M, int r0, int c0, const Eigen::Vector3d &v, bool mirror)
+{
+  M(r0, c0) = M(r0 + 1, c0 + 1) = M(r0 + 2, c0 + 2) = 0.0;
+  M(r0, c0 + 1) = -v[2];
+  M(r0, c0 + 2) = v[1];
+  M(r0 + 1, c0) = v[2];
+  M(r0 + 1, c0 + 2) = -v[0];
+  M(r0 + 2, c0) = -v[1];
+  M(r0 + 2, c0 + 1) = v[0];
   for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) M(r0 + i, c0 + j) += c * p[i] * p[j] + (i == j ? a : 0.0);
+    for (int k = 0; k < 3; k++) M(c0 + k, r0 + i) = mirror ? M(r0 + i, c0 + k) : M(r0 + k, c0 + i);
 }
 
-// M(r0.., c0..) += s [p]x
-template <class Mat> inline void add_cross(Mat &M, int r0, int c0, double s, const Eigen::Vector3d &p)
-{
-  M(r0 + 0, c0 + 1) -= s * p[2];
-  M(r0 + 0, c0 + 2) += s * p[1];
-  M(r0 + 1, c0 + 0) += s * p[2];
-  M(r0 + 1, c0 + 2) -= s * p[0];
-  M(r0 + 2, c0 + 0) -= s * p[1];
-  M(r0 + 2, c0 + 1) += s * p[0];
-}
-
-// G_a V and G_b V of one joint (MODEL.md 2.5, see fiber_chain.h), B rows
 template <int B> inline BlockVec<B> joint_rows(const ChainLink &a, const Vec6 &Va, const ChainLink &b, const Vec6 &Vb)
 {
-  BlockVec<B> r;
-  r.template head<3>() = (Va.head<3>() - a.l * a.p.cross(Va.tail<3>())) - (Vb.head<3>() + b.l * b.p.cross(Vb.tail<3>()));
-  if constexpr (B == 6) r.template tail<3>() = Va.tail<3>() - Vb.tail<3>();
-  return r;
+  return FiberNumerics::joint_rows<B>(a.p, a.l, Va, b.p, b.l, Vb);
 }
 }    // namespace
 
 template <int B>
 void assemble_chain_matrix(int n, const LinkPieces *pc, const Eigen::Matrix3d *C, Block<B> *diag, Block<B> *lower)
 {
+  AxisProducts qa(pc[0].p);
   for (int k = 0; k + 1 < n; k++) {
     const LinkPieces &a = pc[k], &b = pc[k + 1];
+    const AxisProducts qb(b.p);
     Block<B> &D = diag[k];
-    D.setZero();
-    add_axial(D, 0, 0, a.plus_a, a.plus_c, a.p);
-    add_axial(D, 0, 0, b.plus_a, b.plus_c, b.p);
+    set_axial(D, 0, 0, a.plus_a, a.plus_c, qa, b.plus_a, b.plus_c, qb);
     if constexpr (B == 6) {
-      add_cross(D, 0, 3, -a.lever, a.p);
-      add_cross(D, 0, 3, b.lever, b.p);
-      add_cross(D, 3, 0, a.lever, a.p);
-      add_cross(D, 3, 0, -b.lever, b.p);
-      add_axial(D, 3, 3, a.rot_a, a.rot_c, a.p);
-      add_axial(D, 3, 3, b.rot_a, b.rot_c, b.p);
+      // lower left B_a - B_b, upper right its transpose (MODEL.md 2.5)
+      set_cross(D, 3, 0, Eigen::Vector3d(a.lever * a.p - b.lever * b.p), true);
+      set_axial(D, 3, 3, a.rot_a, a.rot_c, qa, b.rot_a, b.rot_c, qb);
       D.template bottomRightCorner<3, 3>() += C[k];
     }
-    if (k == 0) continue;
-    Block<B> &Lw = lower[k];    // through the shared link k
-    Lw.setZero();
-    add_axial(Lw, 0, 0, a.minus_a, a.minus_c, a.p);
-    if constexpr (B == 6) {
-      add_cross(Lw, 0, 3, a.lever, a.p);
-      add_cross(Lw, 3, 0, a.lever, a.p);
-      add_axial(Lw, 3, 3, -a.rot_a, -a.rot_c, a.p);
+    if (k > 0) {
+      Block<B> &Lw = lower[k];    // through the shared link k
+      set_axial(Lw, 0, 0, a.minus_a, a.minus_c, qa, 0.0, 0.0, qa);
+      if constexpr (B == 6) {
+        set_cross(Lw, 0, 3, Eigen::Vector3d(a.lever * a.p), false);    // B in both off-diagonal blocks
+        set_axial(Lw, 3, 3, -a.rot_a, -a.rot_c, qa, 0.0, 0.0, qa);
+      }
     }
+    qa = qb;
   }
 }
 
@@ -112,7 +125,9 @@ void ChainSolver::measure(const ChainLink *links, int n, const ChainJoint *joint
 }
 
 /* hinge torques Y^n (MODEL.md 4.3) and, implicit, compliances (dt K)^-1
-   with K = R diag(kb, kb, kt) R^T of link k+1 (7.2); gaps */
+   with K = R diag(kb, kb, kt) R^T of link k+1 (7.2): its body axis e3 is the
+   segment axis p, so (dt K)^-1 = cb (1 - pp) + ct pp, cb = 1/(dt kb),
+   ct = 1/(dt kt); gaps */
 
 void ChainSolver::hinge_terms(const ChainLink *links, int n, const ChainJoint *joints, bool implicit, double dt,
                               ChainDiagnostics &diag)
@@ -120,22 +135,24 @@ void ChainSolver::hinge_terms(const ChainLink *links, int n, const ChainJoint *j
   const int nj = n - 1;
   Y.resize(nj);
   C.resize(nj);
+  double gap2 = 0.0, psi2 = 0.0;
   for (int k = 0; k < nj; k++) {
     const ChainJoint &J = joints[k];
-    const Eigen::Vector3d psi = hinge_deviation(links[k].q.conjugate() * links[k + 1].q, J.rest);
+    const ChainLink &a = links[k], &b = links[k + 1];
+    const Eigen::Vector3d psi = hinge_deviation(a.q.conjugate() * b.q, J.rest);
     const double kb = std::isinf(J.kb) ? 0.0 : J.kb;    // rigid: all in the multiplier
     const double kt = std::isinf(J.kt) ? 0.0 : J.kt;
-    Y[k] = hinge_torque(links[k + 1].q, psi, kb, kt);
+    Y[k] = hinge_torque(b.q, psi, kb, kt);
     if (implicit) {
-      const Eigen::Matrix3d R = links[k + 1].q.toRotationMatrix();
-      const Eigen::Vector3d inv(1.0 / (J.kb * dt), 1.0 / (J.kb * dt), 1.0 / (J.kt * dt));
-      C[k].noalias() = R * inv.asDiagonal() * R.transpose();
+      const double cb = 1.0 / (J.kb * dt), ct = 1.0 / (J.kt * dt);
+      C[k].noalias() = (ct - cb) * b.p * b.p.transpose();
+      C[k].diagonal().array() += cb;
     }
-    const Eigen::Vector3d g =
-        (links[k].x + links[k].l * links[k].p) - (links[k + 1].x - links[k + 1].l * links[k + 1].p);
-    diag.max_gap = std::max(diag.max_gap, g.norm());
-    diag.max_psi = std::max(diag.max_psi, psi.norm());
+    gap2 = std::max(gap2, ((a.x + a.l * a.p) - (b.x - b.l * b.p)).squaredNorm());
+    psi2 = std::max(psi2, psi.squaredNorm());
   }
+  diag.max_gap = std::max(diag.max_gap, std::sqrt(gap2));
+  diag.max_psi = std::max(diag.max_psi, std::sqrt(psi2));
   diag.njoints += nj;
 }
 
@@ -168,24 +185,20 @@ template <int B> void ChainSolver::rhs(const ChainLink *links, int n, BlockVec<B
   }
 }
 
-/* out = W lambda = J M J^T lambda + C lambda, matrix-free: the generalised
-   forces J^T lambda (kept in gen), their velocities, the rows */
+/* gen = J^T lambda: the generalised constraint forces on the links */
 
-template <int B> void ChainSolver::apply_W(const ChainLink *links, int n, const BlockVec<B> *lambda, BlockVec<B> *out)
+template <int B> void ChainSolver::generalised_forces(const ChainLink *links, int n, const BlockVec<B> *lambda)
 {
   gen.resize(n);
   for (int s = 0; s < n; s++) gen[s].setZero();
-  for (int k = 0; k + 1 < n; k++) {
-    const Eigen::Vector3d X = lambda[k].template head<3>();
-    gen[k].head<3>() += X;
-    gen[k].tail<3>() += links[k].l * links[k].p.cross(X);
-    gen[k + 1].head<3>() -= X;
-    gen[k + 1].tail<3>() += links[k + 1].l * links[k + 1].p.cross(X);
-    if constexpr (B == 6) {
-      gen[k].tail<3>() += lambda[k].template tail<3>();
-      gen[k + 1].tail<3>() -= lambda[k].template tail<3>();
-    }
-  }
+  for (int k = 0; k + 1 < n; k++)
+    add_joint_forces<B>(links[k].p, links[k].l, gen[k], links[k + 1].p, links[k + 1].l, gen[k + 1], lambda[k].data());
+}
+
+/* out = W lambda = J M gen + C lambda with gen = J^T lambda (matrix-free) */
+
+template <int B> void ChainSolver::rows_of(const ChainLink *links, int n, const BlockVec<B> *lambda, BlockVec<B> *out) const
+{
   Vec6 ua, ub;
   for (int k = 0; k + 1 < n; k++) {
     const ChainLink &a = links[k], &b = links[k + 1];
@@ -201,26 +214,13 @@ template <int B> void ChainSolver::apply_W(const ChainLink *links, int n, const 
   }
 }
 
-/* Fc, Tc = J^T lambda (explicit hinge torques: add_explicit_hinges) */
+/* Fc, Tc = gen (explicit hinge torques: add_explicit_hinges) */
 
-template <int B>
-void ChainSolver::forces(const ChainLink *links, int n, const BlockVec<B> *lambda, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc)
+void ChainSolver::forces(int n, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc) const
 {
-  const int nj = n - 1;
   for (int s = 0; s < n; s++) {
-    Fc[s].setZero();
-    Tc[s].setZero();
-  }
-  for (int k = 0; k < nj; k++) {
-    const Eigen::Vector3d X = lambda[k].template head<3>();
-    Fc[k] += X;
-    Tc[k] += links[k].l * links[k].p.cross(X);
-    Fc[k + 1] -= X;
-    Tc[k + 1] += links[k + 1].l * links[k + 1].p.cross(X);
-    if constexpr (B == 6) {
-      Tc[k] += lambda[k].template tail<3>();
-      Tc[k + 1] -= lambda[k].template tail<3>();
-    }
+    Fc[s] = gen[s].head<3>();
+    Tc[s] = gen[s].tail<3>();
   }
 }
 
@@ -254,9 +254,10 @@ void ChainSolver::solve_impl(const ChainLink *links, int n, Eigen::Vector3d *Fc,
   rhs<B>(links, n, w.b.data());
   for (int k = 0; k < nj; k++) lambda[k] = w.b[k];
   solve_block_tridiagonal<B>(nj, f, lambda);
-  forces<B>(links, n, lambda, Fc, Tc);
+  generalised_forces<B>(links, n, lambda);
+  forces(n, Fc, Tc);
   // residual of the rows just solved
-  apply_W<B>(links, n, lambda, w.r.data());
+  rows_of<B>(links, n, lambda, w.r.data());
   for (int k = 0; k < nj; k++) diag.max_residual = std::max(diag.max_residual, (w.r[k] - w.b[k]).cwiseAbs().maxCoeff());
 }
 
@@ -283,7 +284,8 @@ void ChainSolver::refine_impl(const ChainLink *links, int n, Eigen::Vector3d *Fc
     rotate<B>(R, w.lambda[k], false);
   }
   rhs<B>(links, n, w.b.data());
-  apply_W<B>(links, n, w.lambda.data(), w.r.data());
+  generalised_forces<B>(links, n, w.lambda.data());
+  rows_of<B>(links, n, w.lambda.data(), w.r.data());
   for (int k = 0; k < nj; k++) {
     w.r[k] = w.b[k] - w.r[k];
     rotate<B>(R, w.r[k], true);
@@ -293,7 +295,8 @@ void ChainSolver::refine_impl(const ChainLink *links, int n, Eigen::Vector3d *Fc
     rotate<B>(R, w.r[k], false);
     w.r[k] += w.lambda[k];
   }
-  forces<B>(links, n, w.r.data(), Fc, Tc);
+  generalised_forces<B>(links, n, w.r.data());
+  forces(n, Fc, Tc);
 }
 
 /* explicit hinges: the known torques Y^n act on the links as well */

@@ -50,6 +50,35 @@ struct JointReport {              // per joint of measure()
   double dtheta, dphi, gap, residual, psi;
 };
 
+// G_a V_k + G_b V_(k+1) of joint k (B = 3: ball joint; 6: with the hinge
+// rows), for the segments a = k, b = k+1 with axes pa, pb and half-lengths
+template <int B>
+inline BlockVec<B> joint_rows(const Eigen::Vector3d &pa, double la, const Vec6 &Va, const Eigen::Vector3d &pb, double lb,
+                              const Vec6 &Vb)
+{
+  BlockVec<B> r;
+  r.template head<3>() = (Va.head<3>() - la * pa.cross(Va.tail<3>())) - (Vb.head<3>() + lb * pb.cross(Vb.tail<3>()));
+  if constexpr (B == 6) r.template tail<3>() = Va.tail<3>() - Vb.tail<3>();
+  return r;
+}
+
+// J^T Lambda of joint k: (X, l pa x X + Y) on a, (-X, l pb x X - Y) on b
+template <int B>
+inline void add_joint_forces(const Eigen::Vector3d &pa, double la, Vec6 &ga, const Eigen::Vector3d &pb, double lb, Vec6 &gb,
+                             const double *lambda)
+{
+  const Eigen::Vector3d X(lambda[0], lambda[1], lambda[2]);
+  ga.head<3>() += X;
+  ga.tail<3>() += la * pa.cross(X);
+  gb.head<3>() -= X;
+  gb.tail<3>() += lb * pb.cross(X);
+  if constexpr (B == 6) {
+    const Eigen::Vector3d Y(lambda[3], lambda[4], lambda[5]);
+    ga.tail<3>() += Y;
+    gb.tail<3>() -= Y;
+  }
+}
+
 // What a link contributes to the blocks of W = J M J^T (MODEL.md 2.5): with
 // A = l^2 mu_r_perp (1 - pp) and B = l mu_r_perp [p]x,
 //   G_a M G_a^T = [[Mt + A, -B], [B, Mr]],  G_b M G_b^T = [[Mt + A, B], [-B, Mr]],
@@ -151,9 +180,9 @@ class ChainSolver {
   template <int B> void refine_impl(const ChainLink *links, int n, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc,
                                     const TridiagonalFactor<B> *f, const BlockVec<B> *lambda0, const Eigen::Matrix3d &R);
   template <int B> void rhs(const ChainLink *links, int n, BlockVec<B> *b) const;
-  template <int B> void apply_W(const ChainLink *links, int n, const BlockVec<B> *lambda, BlockVec<B> *out);
-  template <int B> void forces(const ChainLink *links, int n, const BlockVec<B> *lambda, Eigen::Vector3d *Fc,
-                               Eigen::Vector3d *Tc);
+  template <int B> void generalised_forces(const ChainLink *links, int n, const BlockVec<B> *lambda);
+  template <int B> void rows_of(const ChainLink *links, int n, const BlockVec<B> *lambda, BlockVec<B> *out) const;
+  void forces(int n, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc) const;
 };
 
 // Post-step projection (MODEL.md 7.3b): centres rebuilt from the orientations,

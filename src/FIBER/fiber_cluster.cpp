@@ -3,7 +3,7 @@
 
 #include "fiber_chain.h"
 #include "fiber_hinge.h"
-#include "fiber_small_matrix.h"
+#include "fiber_segment_velocity.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
@@ -24,49 +24,35 @@ void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quate
   J.implicit = implicit;
   J.C.setZero();
   if (implicit) {
-    const Eigen::Matrix3d R = qb.toRotationMatrix();
-    const Eigen::Vector3d inv(1.0 / kb, 1.0 / kb, 1.0 / kt);
-    J.C = R * inv.asDiagonal() * R.transpose() / dt;
+    // (dt K)^-1 = cb (1 - pp) + ct pp with the body axis p = R_b e3
+    const Eigen::Vector3d p = qb * Eigen::Vector3d::UnitZ();
+    const double cb = 1.0 / (kb * dt), ct = 1.0 / (kt * dt);
+    J.C = (ct - cb) * p * p.transpose();
+    J.C.diagonal().array() += cb;
   }
 }
 
 namespace {
-using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
 using Sparse = Eigen::SparseMatrix<double>;
-
-/* x = A^-1 b from the factorisation of A_reg = A + diag(reg) (reg: the
-   regularised friction rows; A_reg given by its lower triangle), with two
-   refinement steps x += A_reg^-1 (b - A x) that remove the bias of reg */
-template <class Factor, class Matrix>
-void refined_solve(const Factor &factor, const Matrix &A_reg, const Eigen::VectorXd &reg, const Eigen::VectorXd &b,
-                   Eigen::VectorXd &x, Eigen::VectorXd &r)
-{
-  x = factor.solve(b);
-  for (int it = 0; it < 2; it++) {
-    r.noalias() = b - A_reg.template selfadjointView<Eigen::Lower>() * x;
-    r += reg.cwiseProduct(x);
-    x += factor.solve(r);
-  }
-}
+using MatMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+using VecMap = Eigen::Map<Eigen::VectorXd>;
 }    // namespace
 
-// the Schur complement of a large cluster: triplets of S (lower), its
-// diagonal, and the sparse factorisation of its active rows
+// the Schur complement of a large cluster: triplets of S (lower), and the
+// sparse factorisation of its active rows
 struct ClusterSolver::SchurWork {
   std::vector<Eigen::Triplet<double>> t, ta;
-  Eigen::VectorXd diag;
   Sparse SA;
   Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
-  Eigen::LLT<Eigen::MatrixXd> llt;
 };
 
 // the joint rows of one fiber (joints between consecutive bodies), W_K = J_K
 // M J_K^T + C_K and its block-tridiagonal factor
 struct ClusterSolver::Chain {
-  std::vector<int> rows;    // jrows of the chain, in order
-  int first_body = 0, nbody = 0;
-  int B = 3;                // block size: 3, or 6 with implicit hinges
-  int n = 0;                // number of rows
+  std::vector<int> joint;    // ClusterJoint of each joint, in order
+  int first = 0, nbody = 0;
+  int B = 3;                 // block size: 3, or 6 with implicit hinges
+  int n = 0, off = 0;        // rows, and their offset in the joint vectors
   std::vector<LinkPieces> pieces;
   std::vector<Eigen::Matrix3d> C;
   std::vector<Block<3>> d3, l3;
@@ -88,6 +74,16 @@ struct ClusterSolver::Chain {
     if (B == 6) solve_block_tridiagonal<6>(nbody - 1, f6.data(), x);
     else solve_block_tridiagonal<3>(nbody - 1, f3.data(), x);
   }
+  void forward(double *x, int j0) const
+  {
+    if (B == 6) forward_block_tridiagonal<6>(nbody - 1, f6.data(), x, j0);
+    else forward_block_tridiagonal<3>(nbody - 1, f3.data(), x, j0);
+  }
+  double weighted_dot(const double *u, const double *v) const    // u^T D^-1 v of forward sweeps
+  {
+    return B == 6 ? FiberNumerics::weighted_dot<6>(nbody - 1, f6.data(), u, v)
+                  : FiberNumerics::weighted_dot<3>(nbody - 1, f3.data(), u, v);
+  }
 };
 
 ClusterSolver::ClusterSolver() : schur(new SchurWork) {}
@@ -98,110 +94,111 @@ ClusterSolver::~ClusterSolver()
   delete schur;
 }
 
-void ClusterSolver::mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const
+/* ----------------------------------------------------------------------
+   helpers: a contact row has two sides, a (sign -1, lever r_a) and b
+   (sign +1, lever r_b); G of a side is sign (d, r x d)
+------------------------------------------------------------------------- */
+
+ClusterSolver::Vec6 ClusterSolver::row_velocity(int r, const std::vector<ClusterContact> &contacts, bool side_b) const
 {
-  const int nb = static_cast<int>(Mt.size());
-  out.resize(6 * nb);
-  for (int s = 0; s < nb; s++) {
-    out.segment<3>(6 * s) = Mt[s] * gen.segment<3>(6 * s);
-    out.segment<3>(6 * s + 3) = Mr[s] * gen.segment<3>(6 * s + 3);
+  const ClusterContact &C = contacts[rows[r].contact];
+  const ClusterBody &B = *body[side_b ? C.b : C.a];
+  const Eigen::Vector3d &d = rows[r].d, rd = (side_b ? C.rb : C.ra).cross(d);
+  const double sign = side_b ? 1.0 : -1.0;
+  Vec6 u;
+  u.head<3>() = sign * axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, d);
+  u.tail<3>() = sign * axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, rd);
+  return u;
+}
+
+double ClusterSolver::row_times(int r, const std::vector<ClusterContact> &contacts, const std::vector<Vec6> &W) const
+{
+  const ClusterContact &C = contacts[rows[r].contact];
+  const Eigen::Vector3d &d = rows[r].d;
+  return d.dot(W[C.b].head<3>()) + C.rb.cross(d).dot(W[C.b].tail<3>()) - d.dot(W[C.a].head<3>()) -
+      C.ra.cross(d).dot(W[C.a].tail<3>());
+}
+
+void ClusterSolver::add_row_force(int r, const std::vector<ClusterContact> &contacts, double l, std::vector<Vec6> &G) const
+{
+  const ClusterContact &C = contacts[rows[r].contact];
+  const Eigen::Vector3d &d = rows[r].d;
+  G[C.b].head<3>() += l * d;
+  G[C.b].tail<3>() += l * C.rb.cross(d);
+  G[C.a].head<3>() -= l * d;
+  G[C.a].tail<3>() -= l * C.ra.cross(d);
+}
+
+void ClusterSolver::chain_rows(int K, const std::vector<Vec6> &W, double *out) const
+{
+  const Chain &c = *chains[K];
+  for (int k = 0; k + 1 < c.nbody; k++) {
+    const ClusterBody &a = *body[c.first + k], &b = *body[c.first + k + 1];
+    if (c.B == 6)
+      Eigen::Map<BlockVec<6>>(out + 6 * k) = joint_rows<6>(a.p, a.l, W[c.first + k], b.p, b.l, W[c.first + k + 1]);
+    else
+      Eigen::Map<BlockVec<3>>(out + 3 * k) = joint_rows<3>(a.p, a.l, W[c.first + k], b.p, b.l, W[c.first + k + 1]);
   }
 }
 
-/* G M of rows R on body s (G = Ga or Gb): the body's piece of J M */
-
-void ClusterSolver::piece(const Rows &R, bool side_b, int s, Mat6 &GM) const
+void ClusterSolver::add_chain_forces(int K, const double *lambda, std::vector<Vec6> &G) const
 {
-  const Mat6 &G = side_b ? R.Gb : R.Ga;
-  GM.topLeftCorner(R.k, 3) = G.topLeftCorner(R.k, 3) * Mt[s];
-  GM.topRightCorner(R.k, 3) = G.topRightCorner(R.k, 3) * Mr[s];
+  const Chain &c = *chains[K];
+  for (int k = 0; k + 1 < c.nbody; k++) {
+    const ClusterBody &a = *body[c.first + k], &b = *body[c.first + k + 1];
+    if (c.B == 6) add_joint_forces<6>(a.p, a.l, G[c.first + k], b.p, b.l, G[c.first + k + 1], lambda + 6 * k);
+    else add_joint_forces<3>(a.p, a.l, G[c.first + k], b.p, b.l, G[c.first + k + 1], lambda + 3 * k);
+  }
 }
 
-Eigen::Map<Eigen::MatrixXd> ClusterSolver::coupling_B(const Coupling &cp)
+void ClusterSolver::mobility_times(const std::vector<Vec6> &G, std::vector<Vec6> &out) const
 {
-  return {pool.data() + cp.pool, chains[cp.chain]->n, crows[cp.row].k};
-}
-
-Eigen::Map<Eigen::MatrixXd> ClusterSolver::coupling_Y(const Coupling &cp)
-{
-  const int n = chains[cp.chain]->n, k = crows[cp.row].k;
-  return {pool.data() + cp.pool + static_cast<size_t>(n) * k, n, k};
+  const int nb = static_cast<int>(body.size());
+  out.resize(nb);
+  for (int s = 0; s < nb; s++) {
+    const ClusterBody &B = *body[s];
+    out[s].head<3>() = axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, G[s].head<3>());
+    out[s].tail<3>() = axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, G[s].tail<3>());
+  }
 }
 
 /* ----------------------------------------------------------------------
-   1. mobilities and free velocities (MODEL.md 2.4); explicit hinge torques
-   are known torques (+Y on a, -Y on b); the joint rows
+   1. free velocities (MODEL.md 2.4); explicit hinge torques are known
+   torques (+Y on a, -Y on b)
 ------------------------------------------------------------------------- */
 
 bool ClusterSolver::set_bodies(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
                                const std::vector<ClusterJoint> &joints)
 {
-  const int nb = static_cast<int>(bodies.size()), nj = static_cast<int>(joints.size());
-  Mt.resize(nb);
-  Mr.resize(nb);
-  V0.resize(6 * nb);
-  g_hinge.setZero(6 * nb);
+  const int nb = static_cast<int>(bodies.size());
+  body.resize(nb);
+  V0.resize(nb);
+  g_hinge.assign(nb, Vec6::Zero());
   for (const ClusterJoint &J : joints) {
     if (J.b != J.a + 1 || J.a < 0 || J.b >= nb) return false;    // joints form chains of consecutive bodies
     if (!J.implicit) {
-      g_hinge.segment<3>(6 * J.a + 3) += J.Y;
-      g_hinge.segment<3>(6 * J.b + 3) -= J.Y;
+      g_hinge[J.a].tail<3>() += J.Y;
+      g_hinge[J.b].tail<3>() -= J.Y;
     }
   }
   for (int s = 0; s < nb; s++) {
     const ClusterBody &B = bodies[s];
-    Mt[s] = axial(B.p, B.m.mu_t_par, B.m.mu_t_perp);
-    Mr[s] = axial(B.p, B.m.mu_r_par, B.m.mu_r_perp);
-    V0.segment<3>(6 * s) = flow.velocity(B.x) + Mt[s] * B.F;
-    V0.segment<3>(6 * s + 3) = flow.Omega + B.m.lambda * B.p.cross(flow.E * B.p) + Mr[s] * B.T;
-  }
-  jrows.resize(nj);
-  jbody.resize(nb);
-  cbody.resize(nb);
-  for (int s = 0; s < nb; s++) {
-    jbody[s].clear();
-    cbody[s].clear();
-  }
-  for (int k = 0; k < nj; k++) {
-    const ClusterJoint &J = joints[k];
-    const ClusterBody &A = bodies[J.a], &B = bodies[J.b];
-    Rows &R = jrows[k];
-    R.a = J.a;
-    R.b = J.b;
-    R.k = J.implicit ? 6 : 3;
-    R.src = k;
-    R.kind = Rows::Joint;
-    R.Ga.setZero();
-    R.Gb.setZero();
-    R.C.setZero();
-    R.rhs.setZero();
-    // (v_a + w_a x l p_a) - (v_b - w_b x l p_b + u_img) = 0
-    R.Ga.block<3, 3>(0, 0).setIdentity();
-    R.Ga.block<3, 3>(0, 3) = -A.l * cross_matrix(A.p);
-    R.Gb.block<3, 3>(0, 0) = -Eigen::Matrix3d::Identity();
-    R.Gb.block<3, 3>(0, 3) = -B.l * cross_matrix(B.p);
-    R.rhs.head<3>() = J.image_velocity;
-    if (J.implicit) {
-      // omega_a - omega_b + C Y^(n+1) = C Y^n (MODEL.md 7.2)
-      R.Ga.block<3, 3>(3, 3).setIdentity();
-      R.Gb.block<3, 3>(3, 3) = -Eigen::Matrix3d::Identity();
-      R.C.block<3, 3>(3, 3) = J.C;
-      R.rhs.tail<3>() = J.C * J.Y;
-    }
-    jbody[J.a].emplace_back(k, false);
-    jbody[J.b].emplace_back(k, true);
+    body[s] = &B;
+    Eigen::Vector3d v, w;
+    segment_velocity(flow, B.m, B.x, B.p, B.F, B.T, v, w);
+    V0[s] << v, w;
   }
   return true;
 }
 
 /* ----------------------------------------------------------------------
-   2. the chains (runs of consecutive jointed bodies) and their factors
+   2. the chains (runs of consecutive jointed bodies), their factors and
+   their right-hand sides: joint image velocity, C Y^n of implicit hinges
 ------------------------------------------------------------------------- */
 
 bool ClusterSolver::factor_chains(const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints)
 {
   const int nb = static_cast<int>(bodies.size()), nj = static_cast<int>(joints.size());
-  std::vector<int> &joint_after = active_index;    // scratch: joint from body s to s+1
   joint_after.assign(nb, -1);
   for (int k = 0; k < nj; k++) {
     if (joint_after[joints[k].a] >= 0) return false;    // two joints on one + end
@@ -209,203 +206,175 @@ bool ClusterSolver::factor_chains(const std::vector<ClusterBody> &bodies, const 
   }
   body_chain.assign(nb, -1);
   nchains = 0;
+  int rows_total = 0;
   for (int s = 0; s < nb; s++) {
     if (joint_after[s] < 0 || (s > 0 && joint_after[s - 1] >= 0)) continue;    // not the head of a chain
     if (nchains == static_cast<int>(chains.size())) chains.push_back(new Chain);
     Chain &K = *chains[nchains];
-    K.rows.clear();
-    K.first_body = s;
+    K.joint.clear();
+    K.first = s;
     K.B = joints[joint_after[s]].implicit ? 6 : 3;
     int e = s;
     while (joint_after[e] >= 0) {
-      const int k = joint_after[e];
-      if ((joints[k].implicit ? 6 : 3) != K.B) return false;    // one hinge mode per fiber
-      jrows[k].off = K.B * static_cast<int>(K.rows.size());
-      K.rows.push_back(k);
+      if ((joints[joint_after[e]].implicit ? 6 : 3) != K.B) return false;    // one hinge mode per fiber
+      K.joint.push_back(joint_after[e]);
       e++;
     }
     K.nbody = e - s + 1;
     K.n = K.B * (K.nbody - 1);
+    K.off = rows_total;
+    rows_total += K.n;
     K.pieces.resize(K.nbody);
     K.C.resize(K.nbody - 1);
     for (int i = 0; i < K.nbody; i++) {
       const ClusterBody &b = bodies[s + i];
       K.pieces[i].set(b.p, b.l, b.m);
       body_chain[s + i] = nchains;
-      if (i + 1 < K.nbody) K.C[i] = joints[K.rows[i]].C;
+      if (i + 1 < K.nbody) K.C[i] = joints[K.joint[i]].C;
     }
     if (!K.factor()) return false;
     nchains++;
+  }
+  rhsJ.assign(rows_total, 0.0);
+  zJ.resize(rows_total);
+  lamJ.resize(rows_total);
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    for (int k = 0; k + 1 < c.nbody; k++) {
+      const ClusterJoint &J = joints[c.joint[k]];
+      double *r = &rhsJ[c.off + c.B * k];
+      for (int i = 0; i < 3; i++) r[i] = J.image_velocity[i];
+      if (c.B == 6) Eigen::Map<Eigen::Vector3d>(r + 3) = J.C * J.Y;    // omega_a - omega_b + C Y = C Y^n (7.2)
+    }
   }
   return true;
 }
 
 /* ----------------------------------------------------------------------
-   3. contact rows, all candidates: implicit normals and friction
+   3. contact rows, all candidates: the implicit normal n (compliance c)
+   and the friction tangents t1, t2
 ------------------------------------------------------------------------- */
 
-void ClusterSolver::set_contact_rows(const std::vector<ClusterContact> &contacts)
+void ClusterSolver::set_rows(const std::vector<ClusterContact> &contacts)
 {
   const int nc = static_cast<int>(contacts.size());
   tangents.resize(nc);
-  for (int c = 0; c < nc; c++) {
-    const Eigen::Vector3d t1 = contacts[c].n.unitOrthogonal();
-    tangents[c].col(0) = t1;
-    tangents[c].col(1) = contacts[c].n.cross(t1);
-  }
-  crows.clear();
-  crow_normal.assign(nc, -1);
-  crow_friction.assign(nc, -1);
-  int ncr = 0;
-  auto fold = [](Rows &R) {    // a contact of a body with its own image
-    if (R.a == R.b) {
-      R.Ga += R.Gb;
-      R.Gb.setZero();
-      R.b = -1;
-    }
-  };
+  rows.clear();
+  contact_normal.assign(nc, -1);
+  contact_friction.assign(nc, -1);
   for (int c = 0; c < nc; c++) {
     const ClusterContact &C = contacts[c];
-    Rows R;
-    R.a = C.a;
-    R.b = C.b;
-    R.src = c;
-    R.Ga.setZero();
-    R.Gb.setZero();
-    R.C.setZero();
-    R.rhs.setZero();
+    const Eigen::Vector3d t1 = C.n.unitOrthogonal();
+    tangents[c].col(0) = t1;
+    tangents[c].col(1) = C.n.cross(t1);
     if (C.compliance > 0.0) {
-      // n.[(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] + c dF = 0
-      Rows N = R;
-      N.k = 1;
-      N.off = ncr;
-      N.kind = Rows::Normal;
-      N.Gb.block<1, 3>(0, 0) = C.n.transpose();
-      N.Gb.block<1, 3>(0, 3) = -C.n.transpose() * cross_matrix(C.rb);
-      N.Ga.block<1, 3>(0, 0) = -C.n.transpose();
-      N.Ga.block<1, 3>(0, 3) = C.n.transpose() * cross_matrix(C.ra);
-      N.C(0, 0) = C.compliance;
-      N.rhs(0) = -C.n.dot(C.image_velocity);
-      fold(N);
-      crow_normal[c] = static_cast<int>(crows.size());
-      crows.push_back(N);
-      ncr += 1;
+      contact_normal[c] = static_cast<int>(rows.size());
+      rows.push_back({c, true, C.n, C.compliance, -C.n.dot(C.image_velocity), false});
     }
     if (C.mu_s > 0.0) {
-      // T^T [(v_b + w_b x r_b + u_img) - (v_a + w_a x r_a)] = 0
-      const Eigen::Matrix<double, 2, 3> Tt = tangents[c].transpose();
-      Rows F = R;
-      F.k = 2;
-      F.off = ncr;
-      F.kind = Rows::Friction;
-      F.Gb.block<2, 3>(0, 0) = Tt;
-      F.Gb.block<2, 3>(0, 3) = -Tt * cross_matrix(C.rb);
-      F.Ga.block<2, 3>(0, 0) = -Tt;
-      F.Ga.block<2, 3>(0, 3) = Tt * cross_matrix(C.ra);
-      F.rhs.head<2>() = -Tt * C.image_velocity;
-      fold(F);
-      crow_friction[c] = static_cast<int>(crows.size());
-      crows.push_back(F);
-      ncr += 2;
+      contact_friction[c] = static_cast<int>(rows.size());
+      for (int t = 0; t < 2; t++)
+        rows.push_back({c, false, tangents[c].col(t), 0.0, -tangents[c].col(t).dot(C.image_velocity), false});
     }
-  }
-  nrows_contact = ncr;
-  for (int r = 0; r < static_cast<int>(crows.size()); r++) {
-    cbody[crows[r].a].emplace_back(r, false);
-    if (crows[r].b >= 0) cbody[crows[r].b].emplace_back(r, true);
   }
 }
 
 /* ----------------------------------------------------------------------
-   4. couplings of contact rows to the chains of their bodies:
-   B = J_K M J_r^T (n_K x k), Y = W_K^-1 B
+   4. couplings of contact rows to the chains of their bodies: B(:, r) =
+   J_K (u_a + u_b) with the body velocities u of the row's sides on K, and
+   Yt = L_K^-1 B(:, r) (W_K = L D L^T), swept forward from the first joint it
+   touches
 ------------------------------------------------------------------------- */
 
-void ClusterSolver::set_couplings()
+void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
 {
-  const int nrc = static_cast<int>(crows.size());
+  const int nr = static_cast<int>(rows.size());
   couplings.clear();
   chain_couplings.resize(nchains);
   for (int K = 0; K < nchains; K++) chain_couplings[K].clear();
-  crow_couplings.resize(nrc);
+  field.assign(body.size(), Vec6::Zero());
   size_t used = 0;
-  Mat6 GM;
-  for (int r = 0; r < nrc; r++) {
-    crow_couplings[r].clear();
-    const Rows &R = crows[r];
-    for (int side = 0; side < 2; side++) {
-      const int s = side ? R.b : R.a;
-      if (s < 0 || body_chain[s] < 0) continue;
-      const int K = body_chain[s];
-      int cp = -1;
-      for (const int q : crow_couplings[r])
-        if (couplings[q].chain == K) cp = q;
-      if (cp < 0) {
-        cp = static_cast<int>(couplings.size());
-        couplings.push_back({K, r, used});
-        used += 2 * static_cast<size_t>(chains[K]->n) * R.k;
-        if (pool.size() < used) pool.resize(2 * used);
-        coupling_B(couplings[cp]).setZero();
-        crow_couplings[r].push_back(cp);
-        chain_couplings[K].push_back(cp);
-      }
-      Eigen::Map<Eigen::MatrixXd> B = coupling_B(couplings[cp]);
-      for (const auto &e : jbody[s]) {
-        const Rows &Rj = jrows[e.first];
-        piece(Rj, e.second, s, GM);
-        B.block(Rj.off, 0, Rj.k, R.k) += GM.topRows(Rj.k) * (side ? R.Gb : R.Ga).topRows(R.k).transpose();
-      }
+  // J_K u for a velocity u of body s alone: the joints before and after s
+  auto add_body_rows = [this](const Chain &c, int s, const Vec6 &u, double *y) {
+    const int k = s - c.first;
+    const Vec6 zero = Vec6::Zero();
+    for (const int j : {k - 1, k}) {
+      if (j < 0 || j + 1 >= c.nbody) continue;
+      const ClusterBody &pa = *body[c.first + j], &pb = *body[c.first + j + 1];
+      const Vec6 &ua = j == k ? u : zero, &ub = j == k ? zero : u;
+      if (c.B == 6) Eigen::Map<BlockVec<6>>(y + 6 * j) += joint_rows<6>(pa.p, pa.l, ua, pb.p, pb.l, ub);
+      else Eigen::Map<BlockVec<3>>(y + 3 * j) += joint_rows<3>(pa.p, pa.l, ua, pb.p, pb.l, ub);
     }
-  }
-  for (const Coupling &cp : couplings) {
-    Eigen::Map<Eigen::MatrixXd> Y = coupling_Y(cp);
-    Y = coupling_B(cp);
-    for (int c = 0; c < Y.cols(); c++) chains[cp.chain]->solve(Y.col(c).data());
+  };
+  for (int r = 0; r < nr; r++) {
+    const ClusterContact &C = contacts[rows[r].contact];
+    for (int side = 0; side < 2; side++) {
+      const int s = side ? C.b : C.a, K = body_chain[s];
+      if (K < 0) continue;
+      if (side == 1 && body_chain[C.a] == K) continue;    // both sides on one fiber: done with side a
+      const Chain &c = *chains[K];
+      const size_t at = used;
+      used += c.n;
+      if (pool.size() < used) pool.resize(2 * used);
+      double *y = &pool[at];
+      std::fill(y, y + c.n, 0.0);
+      add_body_rows(c, s, row_velocity(r, contacts, side == 1), y);
+      int lo = s - c.first;
+      if (side == 0 && body_chain[C.b] == K) {    // the other side on the same fiber
+        add_body_rows(c, C.b, row_velocity(r, contacts, true), y);
+        lo = std::min(lo, C.b - c.first);
+      }
+      c.forward(y, std::max(lo - 1, 0));
+      chain_couplings[K].push_back(static_cast<int>(couplings.size()));
+      couplings.push_back({K, r, at});
+    }
   }
 }
 
 /* ----------------------------------------------------------------------
-   5. Schur complement over all candidate contact rows (lower triangle):
-   S = J_c M J_c^T + C_c - sum_K B_K^T W_K^-1 B_K; dense for moderate
-   clusters, triplets (and a sparse factorisation per pass) for flocs
+   5. Schur complement over all candidate contact rows:
+   S = J_c M J_c^T + C_c - sum_K Yt^T D_K^-1 Yt; dense for moderate clusters,
+   triplets (and a sparse factorisation per pass) for flocs
 ------------------------------------------------------------------------- */
 
-void ClusterSolver::build_schur()
+void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
 {
-  const int ncr = nrows_contact, nb = static_cast<int>(Mt.size());
-  const bool sparse_S = ncr > schur_dense_max;
+  const int nr = static_cast<int>(rows.size());
+  const bool sparse_S = nr > schur_dense_max;
   auto &SW = *schur;
   SW.t.clear();
-  SW.diag.setZero(ncr);
-  if (!sparse_S) S.setZero(ncr, ncr);
-  auto add_S = [&](int r0, int c0, const Eigen::Ref<const Eigen::MatrixXd> &Bk) {
-    for (int i = 0; i < Bk.rows(); i++)
-      for (int j = 0; j < Bk.cols(); j++) {
-        if (r0 + i < c0 + j) continue;    // lower triangle
-        if (r0 + i == c0 + j) SW.diag(r0 + i) += Bk(i, j);
-        if (sparse_S) SW.t.emplace_back(r0 + i, c0 + j, Bk(i, j));
-        else S(r0 + i, c0 + j) += Bk(i, j);
-      }
+  if (!sparse_S) S.assign(static_cast<size_t>(nr) * nr, 0.0);
+  auto add = [&](int r, int q, double v) {    // lower triangle r >= q
+    if (r < q) std::swap(r, q);
+    if (sparse_S) SW.t.emplace_back(r, q, v);
+    else S[static_cast<size_t>(r) * nr + q] += v;
   };
-  Mat6 GM;
-  for (int s = 0; s < nb; s++)
-    for (const auto &e1 : cbody[s]) {
-      const Rows &R1 = crows[e1.first];
-      piece(R1, e1.second, s, GM);
-      for (const auto &e2 : cbody[s]) {
-        const Rows &R2 = crows[e2.first];
-        if (R1.off < R2.off) continue;
-        add_S(R1.off, R2.off, GM.topRows(R1.k) * (e2.second ? R2.Gb : R2.Ga).topRows(R2.k).transpose());
-      }
+  // direct mobility: rows sharing a body (each pair once)
+  for (int r = 0; r < nr; r++) {
+    const ClusterContact &Cr = contacts[rows[r].contact];
+    const Vec6 ua = row_velocity(r, contacts, false), ub = row_velocity(r, contacts, true);
+    field[Cr.a] += ua;
+    field[Cr.b] += ub;
+    for (int q = 0; q <= r; q++) {
+      const ClusterContact &Cq = contacts[rows[q].contact];
+      if (Cq.a != Cr.a && Cq.a != Cr.b && Cq.b != Cr.a && Cq.b != Cr.b) continue;
+      add(r, q, row_times(q, contacts, field));
     }
-  for (const Rows &R : crows) add_S(R.off, R.off, R.C.topLeftCorner(R.k, R.k));
-  for (int K = 0; K < nchains; K++)
+    field[Cr.a].setZero();
+    field[Cr.b].setZero();
+    if (rows[r].compliance > 0.0) add(r, r, rows[r].compliance);
+  }
+  // through the joints of each chain
+  for (int K = 0; K < nchains; K++) {
+    const int n = chains[K]->n;
     for (const int q1 : chain_couplings[K])
       for (const int q2 : chain_couplings[K]) {
-        const Rows &R1 = crows[couplings[q1].row], &R2 = crows[couplings[q2].row];
-        if (R1.off < R2.off) continue;
-        add_S(R1.off, R2.off, -(coupling_B(couplings[q1]).transpose() * coupling_Y(couplings[q2])));
+        const int r = couplings[q1].row, q = couplings[q2].row;
+        if (r < q) continue;
+        const double v = chains[K]->weighted_dot(&pool[couplings[q1].pool], &pool[couplings[q2].pool]);
+        add(r, q, r == q && q1 != q2 ? -2.0 * v : -v);
       }
+  }
 }
 
 /* known forces: explicit hinges, kinetic forces of sliding contacts, and
@@ -420,51 +389,75 @@ void ClusterSolver::known_forces(const std::vector<ClusterContact> &contacts)
     if (!stick[c]) fb += slip_force[c];
     if (C.compliance > 0.0 && !pressed[c]) fb -= C.fn * C.n;
     if (fb.isZero(0.0)) continue;
-    g.segment<3>(6 * C.a) -= fb;
-    g.segment<3>(6 * C.a + 3) -= C.ra.cross(fb);
-    g.segment<3>(6 * C.b) += fb;
-    g.segment<3>(6 * C.b + 3) += C.rb.cross(fb);
+    g[C.a].head<3>() -= fb;
+    g[C.a].tail<3>() -= C.ra.cross(fb);
+    g[C.b].head<3>() += fb;
+    g[C.b].tail<3>() += C.rb.cross(fb);
   }
 }
 
-/* S_AA lam_A = b_A over the active contact rows (regularised friction
-   rows, refined); false if S_AA is not positive definite */
+/* S_AA lam_A = b_A over the active rows (regularised friction rows, with
+   two refinement steps); false if S_AA is not positive definite */
 
 bool ClusterSolver::solve_active(int na)
 {
-  const int ncr = nrows_contact;
-  auto &SW = *schur;
+  const int nr = static_cast<int>(rows.size());
   b_active.resize(na);
-  reg_active.setZero(na);
-  for (int i = 0; i < ncr; i++)
-    if (active_index[i] >= 0) b_active(active_index[i]) = b_contact(i);
-  for (const Rows &R : crows)
-    if (R.kind == Rows::Friction && active_index[R.off] >= 0)
-      for (int i = 0; i < 2; i++) reg_active(active_index[R.off + i]) = REGULARISE * SW.diag(R.off + i);
-  if (ncr <= schur_dense_max) {
-    S_active.resize(na, na);
-    for (int i = 0; i < ncr; i++) {
+  reg_active.assign(na, 0.0);
+  lambda_active.resize(na);
+  work.resize(na);
+  for (int i = 0; i < nr; i++)
+    if (active_index[i] >= 0) b_active[active_index[i]] = b_contact[i];
+  const VecMap b(b_active.data(), na), reg(reg_active.data(), na);
+  VecMap x(lambda_active.data(), na), res(work.data(), na);
+  if (nr <= schur_dense_max) {
+    S_active.resize(static_cast<size_t>(na) * na);
+    S_factor.resize(static_cast<size_t>(na) * na);
+    MatMap A(S_active.data(), na, na);
+    for (int i = 0; i < nr; i++) {
       if (active_index[i] < 0) continue;
       for (int j = 0; j <= i; j++)
-        if (active_index[j] >= 0) S_active(active_index[i], active_index[j]) = S(i, j);
+        if (active_index[j] >= 0) A(active_index[i], active_index[j]) = S[static_cast<size_t>(i) * nr + j];
+      if (!rows[i].normal) reg_active[active_index[i]] = REGULARISE * S[static_cast<size_t>(i) * nr + i];
     }
-    S_active.diagonal() += reg_active;
-    SW.llt.compute(S_active);
-    if (SW.llt.info() != Eigen::Success) return false;
-    refined_solve(SW.llt, S_active, reg_active, b_active, lambda_active, work);
+    A.diagonal() += reg;
+    MatMap F(S_factor.data(), na, na);
+    F = A;
+    Eigen::LLT<Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>, Eigen::Lower> llt(F);
+    if (llt.info() != Eigen::Success) return false;
+    x = b;
+    llt.solveInPlace(x);
+    for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
+      res.noalias() = b - A.selfadjointView<Eigen::Lower>() * x;
+      res += reg.cwiseProduct(x);
+      llt.solveInPlace(res);
+      x += res;
+    }
     return true;
   }
+  auto &SW = *schur;
   SW.ta.clear();
   for (const auto &t : SW.t)
     if (active_index[t.row()] >= 0 && active_index[t.col()] >= 0)
       SW.ta.emplace_back(active_index[t.row()], active_index[t.col()], t.value());
+  for (int i = 0; i < nr; i++)
+    if (active_index[i] >= 0 && !rows[i].normal) {
+      double diag = 0.0;
+      for (const auto &t : SW.t)
+        if (t.row() == i && t.col() == i) diag += t.value();
+      reg_active[active_index[i]] = REGULARISE * diag;
+    }
   for (int a = 0; a < na; a++)
-    if (reg_active(a) != 0.0) SW.ta.emplace_back(a, a, reg_active(a));
+    if (reg_active[a] != 0.0) SW.ta.emplace_back(a, a, reg_active[a]);
   SW.SA.resize(na, na);
   SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
   SW.ldlt.compute(SW.SA);
   if (SW.ldlt.info() != Eigen::Success) return false;
-  refined_solve(SW.ldlt, SW.SA, reg_active, b_active, lambda_active, work);
+  x = SW.ldlt.solve(b);
+  for (int it = 0; it < 2; it++) {
+    res = b - SW.SA.selfadjointView<Eigen::Lower>() * x + reg.cwiseProduct(x);
+    x += SW.ldlt.solve(res);
+  }
   return true;
 }
 
@@ -476,95 +469,98 @@ bool ClusterSolver::solve_active(int na)
 
 bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed)
 {
-  const int nc = static_cast<int>(contacts.size()), nrc = static_cast<int>(crows.size()), ncr = nrows_contact;
-  const int nv = static_cast<int>(V0.size());
+  const int nc = static_cast<int>(contacts.size()), nr = static_cast<int>(rows.size());
+  const int nb = static_cast<int>(body.size());
   known_forces(contacts);
   mobility_times(g, Vk);
-  Vk += V0;
-  auto row_times = [&](const Rows &R, const Eigen::VectorXd &v) {
-    Small r = R.Ga.topRows(R.k) * v.segment<6>(6 * R.a);
-    if (R.b >= 0) r += R.Gb.topRows(R.k) * v.segment<6>(6 * R.b);
-    return r;
-  };
-  // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk)
-  z_chain.resize(nchains);
+  for (int s = 0; s < nb; s++) Vk[s] += V0[s];
+  // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk); their velocities M J^T z
+  gen.assign(nb, Vec6::Zero());
   for (int K = 0; K < nchains; K++) {
-    Eigen::VectorXd &z = z_chain[K];
-    z.resize(chains[K]->n);
-    for (const int k : chains[K]->rows) z.segment(jrows[k].off, jrows[k].k) = jrows[k].rhs.head(jrows[k].k) - row_times(jrows[k], Vk);
-    chains[K]->solve(z.data());
+    const Chain &c = *chains[K];
+    double *z = &zJ[c.off];
+    chain_rows(K, Vk, z);
+    for (int i = 0; i < c.n; i++) z[i] = rhsJ[c.off + i] - z[i];
+    c.solve(z);
+    add_chain_forces(K, z, gen);
   }
-  // contacts: b_c = rhs_c - J_c Vk - sum_K B_K^T z_K, then S_AA lam_A = b_A
+  mobility_times(gen, V);
+  for (int s = 0; s < nb; s++) V[s] += Vk[s];
+  // contacts: b_r = rhs_r - J_r Vk - B(:, r)^T z = rhs_r - J_r (Vk + M J^T z)
   int na = 0;
-  for (int r = 0; r < nrc; r++) {
-    const Rows &R = crows[r];
-    active[r] = R.kind == Rows::Normal ? pressed[R.src] : stick[R.src];
-    Small b = R.rhs.head(R.k) - row_times(R, Vk);
-    for (const int q : crow_couplings[r]) b -= coupling_B(couplings[q]).transpose() * z_chain[couplings[q].chain];
-    b_contact.segment(R.off, R.k) = b;
-    if (active[r]) na += R.k;
+  b_contact.resize(nr);
+  active_index.assign(nr, -1);
+  for (int r = 0; r < nr; r++) {
+    Row &R = rows[r];
+    R.active = R.normal ? pressed[R.contact] : stick[R.contact];
+    b_contact[r] = R.rhs - row_times(r, contacts, V);
+    if (R.active) active_index[r] = na++;
   }
-  lambda_contact.setZero(ncr);
+  lambda_contact.assign(nr, 0.0);
   if (na > 0) {
-    active_index.assign(ncr, -1);
-    int o = 0;
-    for (int r = 0; r < nrc; r++)
-      if (active[r])
-        for (int i = 0; i < crows[r].k; i++) active_index[crows[r].off + i] = o++;
     if (!solve_active(na)) {
       out.ok = false;
       V = Vk;
       return false;
     }
-    for (int i = 0; i < ncr; i++)
-      if (active_index[i] >= 0) lambda_contact(i) = lambda_active(active_index[i]);
+    for (int r = 0; r < nr; r++)
+      if (active_index[r] >= 0) lambda_contact[r] = lambda_active[active_index[r]];
   }
-  // joints: lam_K = z_K - sum Y_K lam_r over the active contact rows
-  for (int K = 0; K < nchains; K++)
-    for (const int q : chain_couplings[K]) {
-      const Coupling &cp = couplings[q];
-      if (!active[cp.row]) continue;
-      const Rows &R = crows[cp.row];
-      z_chain[K].noalias() -= coupling_Y(cp) * lambda_contact.segment(R.off, R.k);
+  // contact forces; the joints again with them: lam_K = W_K^-1 (rhs_K - J_K
+  // (Vk + M gc)), which is z_K - W_K^-1 B_K lam_c
+  gen.assign(nb, Vec6::Zero());
+  for (int r = 0; r < nr; r++)
+    if (rows[r].active) add_row_force(r, contacts, lambda_contact[r], gen);
+  mobility_times(gen, V);
+  for (int s = 0; s < nb; s++) V[s] += Vk[s];
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    double *l = &lamJ[c.off];
+    if (chain_couplings[K].empty()) {
+      std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
+    } else {
+      chain_rows(K, V, l);
+      for (int i = 0; i < c.n; i++) l[i] = rhsJ[c.off + i] - l[i];
+      c.solve(l);
     }
+    add_chain_forces(K, l, gen);
+  }
   // generalised constraint forces and the velocities
-  gl.setZero(nv);
-  auto add_force = [&](const Rows &R, const Small &l) {
-    gl.segment<6>(6 * R.a) += R.Ga.topRows(R.k).transpose() * l;
-    if (R.b >= 0) gl.segment<6>(6 * R.b) += R.Gb.topRows(R.k).transpose() * l;
-  };
-  for (const Rows &R : jrows) add_force(R, z_chain[body_chain[R.a]].segment(R.off, R.k));
-  for (int r = 0; r < nrc; r++)
-    if (active[r]) add_force(crows[r], lambda_contact.segment(crows[r].off, crows[r].k));
-  g += gl;
-  mobility_times(gl, V);
-  V += Vk;
+  for (int s = 0; s < nb; s++) g[s] += gen[s];
+  mobility_times(gen, V);
+  for (int s = 0; s < nb; s++) V[s] += Vk[s];
+  // residual of the solved rows
   double res = 0.0;
-  for (const Rows &R : jrows) {
-    const Small l = z_chain[body_chain[R.a]].segment(R.off, R.k);
-    res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    work.resize(c.n);
+    chain_rows(K, V, work.data());
+    for (int k = 0; k + 1 < c.nbody; k++) {
+      double *w = &work[c.B * k];
+      const double *l = &lamJ[c.off + c.B * k];
+      if (c.B == 6) Eigen::Map<Eigen::Vector3d>(w + 3) += c.C[k] * Eigen::Map<const Eigen::Vector3d>(l + 3);
+    }
+    for (int i = 0; i < c.n; i++) res = std::max(res, std::fabs(work[i] - rhsJ[c.off + i]));
   }
-  for (int r = 0; r < nrc; r++) {
-    if (!active[r]) continue;
-    const Rows &R = crows[r];
-    const Small l = lambda_contact.segment(R.off, R.k);
-    res = std::max(res, (row_times(R, V) + R.C.topLeftCorner(R.k, R.k) * l - R.rhs.head(R.k)).cwiseAbs().maxCoeff());
-  }
+  for (int r = 0; r < nr; r++)
+    if (rows[r].active)
+      res = std::max(res, std::fabs(row_times(r, contacts, V) + rows[r].compliance * lambda_contact[r] - rows[r].rhs));
   out.residual = res;
 
   changed = false;
   for (int c = 0; c < nc; c++)
-    if (crow_normal[c] >= 0 && pressed[c]) {
-      dfn[c] = lambda_contact(crows[crow_normal[c]].off);
+    if (contact_normal[c] >= 0 && pressed[c]) {
+      dfn[c] = lambda_contact[contact_normal[c]];
       if (contacts[c].fn + dfn[c] < 0.0) {
         pressed[c] = 0;
         changed = true;
       }
     }
   for (int c = 0; c < nc; c++) {
-    if (crow_friction[c] < 0 || !stick[c]) continue;
+    if (contact_friction[c] < 0 || !stick[c]) continue;
     const ClusterContact &C = contacts[c];
-    const Eigen::Vector3d f = tangents[c] * lambda_contact.segment<2>(crows[crow_friction[c]].off);
+    const int r = contact_friction[c];
+    const Eigen::Vector3d f = tangents[c].col(0) * lambda_contact[r] + tangents[c].col(1) * lambda_contact[r + 1];
     out.contacts[c].f = f;
     const double fnow = C.compliance > 0.0 ? (pressed[c] ? C.fn + dfn[c] : 0.0) : C.fn;
     if (f.norm() > C.mu_s * fnow) {
@@ -585,12 +581,12 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
 
 void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
 {
-  const int nb = static_cast<int>(Mt.size()), nc = static_cast<int>(contacts.size());
+  const int nb = static_cast<int>(body.size()), nc = static_cast<int>(contacts.size());
   out.Fc.resize(nb);
   out.Tc.resize(nb);
   for (int s = 0; s < nb; s++) {
-    out.Fc[s] = g.segment<3>(6 * s);
-    out.Tc[s] = g.segment<3>(6 * s + 3);
+    out.Fc[s] = g[s].head<3>();
+    out.Tc[s] = g[s].tail<3>();
   }
   for (int c = 0; c < nc; c++) {
     const ClusterContact &C = contacts[c];
@@ -599,8 +595,8 @@ void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterR
     if (!stick[c]) st.f = slip_force[c];
     st.separated = C.compliance > 0.0 && !pressed[c];
     st.dfn = C.compliance > 0.0 ? (pressed[c] ? dfn[c] : -C.fn) : 0.0;
-    const Eigen::Vector3d u = (V.segment<3>(6 * C.b) + V.segment<3>(6 * C.b + 3).cross(C.rb) + C.image_velocity) -
-        (V.segment<3>(6 * C.a) + V.segment<3>(6 * C.a + 3).cross(C.ra));
+    const Eigen::Vector3d u = (V[C.b].head<3>() + V[C.b].tail<3>().cross(C.rb) + C.image_velocity) -
+        (V[C.a].head<3>() + V[C.a].tail<3>().cross(C.ra));
     st.hdot = C.n.dot(u);
     st.slip = u - st.hdot * C.n;
   }
@@ -608,7 +604,7 @@ void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterR
 
 void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
                           const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
-                          ClusterResult &out)
+                          ClusterResult &out, const ContactState *start)
 {
   const int nc = static_cast<int>(contacts.size());
   out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
@@ -621,17 +617,23 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   }
   stick.resize(nc);
   pressed.resize(nc);
-  for (int c = 0; c < nc; c++) {
-    stick[c] = contacts[c].mu_s > 0.0;    // mu_s = 0: no friction row at all
-    pressed[c] = contacts[c].compliance > 0.0;
-  }
   slip_force.assign(nc, Eigen::Vector3d::Zero());    // known kinetic forces on b
   dfn.assign(nc, 0.0);
-  set_contact_rows(contacts);
-  set_couplings();
-  build_schur();
-  active.resize(crows.size());
-  b_contact.resize(nrows_contact);
+  for (int c = 0; c < nc; c++) {
+    const ClusterContact &C = contacts[c];
+    stick[c] = C.mu_s > 0.0;    // mu_s = 0: no friction row at all
+    pressed[c] = C.compliance > 0.0;
+    if (!start) continue;
+    pressed[c] = pressed[c] && !start[c].separated;
+    if (stick[c] && !start[c].stick) {
+      stick[c] = 0;
+      const double fnow = C.compliance > 0.0 ? (pressed[c] ? C.fn : 0.0) : C.fn;
+      if (start[c].f.squaredNorm() > 0.0) slip_force[c] = C.mu_k * fnow * start[c].f.normalized();
+    }
+  }
+  set_rows(contacts);
+  set_couplings(contacts);
+  build_schur(contacts);
   for (int pass = 0; pass <= 2 * nc; pass++) {
     out.iterations = pass + 1;
     bool changed = false;

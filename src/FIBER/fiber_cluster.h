@@ -77,24 +77,33 @@ struct ClusterResult {
   bool ok = true;                         // false: W was not positive definite (or joints not chains)
 };
 
-// The solver keeps its workspace between calls (little allocation once
-// grown). The joints form chains over consecutive bodies (fibers, joint k
-// between bodies k and k+1 of the chain); each chain's joint rows are
-// factorised once per call with the block-tridiagonal kernel of the chain
-// solve. The contact rows (implicit normals, friction) are solved on the
-// Schur complement S = W_cc - W_cj W_jj^-1 W_jc, built once for all
-// candidate rows; each active-set pass then factorises only the rows of S
-// that are active (dense up to schur_dense_max rows, else sparse LDL^T) and
-// back-substitutes the joints. Friction rows carry a relative
-// regularisation of 1e-10 of their diagonal, removed again by two steps of
-// iterative refinement: sticking contacts in excess of the degrees of
-// freedom (several contacts between two stiff fibers) share the force
+// The solver keeps its workspace between calls (no allocation once grown,
+// up to the sparse path). The joints form chains over consecutive bodies
+// (fibers, joint k between bodies k and k+1 of the chain); each chain's
+// joint rows are factorised once per call with the block-tridiagonal kernel
+// of the chain solve (W_K = L L^T). The contact rows (implicit normals,
+// friction) are solved on the Schur complement
+//   S = W_cc + C_c - sum_K (L^-1 B_K)^T (L^-1 B_K),   B_K = J_K M J_c^T,
+// built once for all candidate rows (one forward sweep per contact row and
+// fiber, from the first joint the row touches); each active-set pass
+// factorises only the active rows of S (dense up to schur_dense_max rows,
+// else sparse LDL^T), and the joints follow from two solves per fiber.
+// A contact row is a direction d with the levers r of its two bodies: it
+// asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
+// the body velocities u = M (d, r x d) it causes. Friction rows carry a
+// relative regularisation of 1e-10 of their diagonal, removed again by two
+// steps of iterative refinement: sticking contacts in excess of the degrees
+// of freedom (several contacts between two stiff fibers) share the force
 // instead of making S singular.
 class ClusterSolver {
  public:
+  // start: the active set to begin with (default: every friction contact
+  // sticking, every implicit normal pressed); contacts sliding there slide
+  // with the kinetic force along their f (ContactState of a solve of the
+  // same contacts, e.g. the heun predictor after the step's first solve)
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
-             ClusterResult &out);
+             ClusterResult &out, const ContactState *start = nullptr);
   static constexpr int SCHUR_DENSE_MAX = 400;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
@@ -105,55 +114,55 @@ class ClusterSolver {
   ClusterSolver &operator=(const ClusterSolver &) = delete;
 
  private:
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  struct Rows {                    // k constraint rows on bodies a and b (b < 0: on a only)
-    int a, b, k, off, src;         // off: first row in its system (component or contact rows)
-    enum Kind { Joint, Friction, Normal } kind;
-    Mat6 Ga, Gb, C;                // first k rows (C: k x k compliance)
-    Eigen::Matrix<double, 6, 1> rhs;
-  };
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
   struct Chain;                    // the joint rows of one fiber and their factor
   struct SchurWork;                // sparse Schur complement of large clusters
-  struct Coupling {                // contact rows r on chain K: B = J_K M J_r^T, Y = W_K^-1 B
+  struct Row {                     // one contact row
+    int contact;
+    bool normal;                   // the implicit normal row, else a friction row
+    Eigen::Vector3d d;             // direction (n, or a tangent)
+    double compliance, rhs;        // c of the row; rhs = -d.u_img
+    bool active;
+  };
+  struct Coupling {                // row r on chain K: Yt = L_K^-1 B_K(:, r) at pool
     int chain, row;
-    size_t pool;                   // B at pool, Y at pool + n_K k
+    size_t pool;
   };
 
   // per call, in the order of solve()
   bool set_bodies(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints);
   bool factor_chains(const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints);
-  void set_contact_rows(const std::vector<ClusterContact> &contacts);
-  void set_couplings();
-  void build_schur();
+  void set_rows(const std::vector<ClusterContact> &contacts);
+  void set_couplings(const std::vector<ClusterContact> &contacts);
+  void build_schur(const std::vector<ClusterContact> &contacts);
   bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
   void finish(const std::vector<ClusterContact> &contacts, ClusterResult &out);
 
   // helpers
-  void mobility_times(const Eigen::VectorXd &gen, Eigen::VectorXd &out) const;
-  void piece(const Rows &R, bool side_b, int s, Mat6 &GM) const;
+  Vec6 row_velocity(int r, const std::vector<ClusterContact> &contacts, bool side_b) const;    // u = M G^T of a side
+  double row_times(int r, const std::vector<ClusterContact> &contacts, const std::vector<Vec6> &V) const;
+  void chain_rows(int K, const std::vector<Vec6> &V, double *out) const;    // J_K V
+  void add_chain_forces(int K, const double *lambda, std::vector<Vec6> &gen) const;    // += J_K^T lambda
+  void add_row_force(int r, const std::vector<ClusterContact> &contacts, double l, std::vector<Vec6> &gen) const;
+  void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;
   void known_forces(const std::vector<ClusterContact> &contacts);
   bool solve_active(int na);
-  Eigen::Map<Eigen::MatrixXd> coupling_B(const Coupling &cp);
-  Eigen::Map<Eigen::MatrixXd> coupling_Y(const Coupling &cp);
 
   SchurWork *schur;
-  std::vector<Rows> jrows, crows;
   std::vector<Chain *> chains;
   int nchains = 0;
-  std::vector<int> body_chain, crow_normal, crow_friction, active_index;
-  std::vector<std::vector<std::pair<int, bool>>> jbody, cbody;    // rows touching a body (true: Gb)
-  std::vector<std::vector<int>> chain_couplings, crow_couplings;
+  std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;
+  std::vector<Row> rows;
+  std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;
   std::vector<double> pool;
-  std::vector<Eigen::Matrix3d> Mt, Mr;
-  std::vector<Eigen::Matrix<double, 3, 2>> tangents;
-  std::vector<char> stick, pressed, active;
+  std::vector<const ClusterBody *> body;
+  std::vector<Vec6> V0, V, Vk, g, g_hinge, gen, field;
+  std::vector<char> stick, pressed;
   std::vector<Eigen::Vector3d> slip_force;
-  std::vector<double> dfn;
-  int nrows_contact = 0;           // rows of the contact system (all candidates)
-  Eigen::MatrixXd S, S_active;
-  Eigen::VectorXd V0, V, Vk, g, g_hinge, gl, b_contact, lambda_contact, lambda_active, b_active, reg_active, work;
-  std::vector<Eigen::VectorXd> z_chain;
+  std::vector<Eigen::Matrix<double, 3, 2>> tangents;
+  std::vector<double> dfn, zJ, lamJ, rhsJ, b_contact, lambda_contact, lambda_active, b_active, reg_active, work;
+  std::vector<double> S, S_active, S_factor;    // dense, row-major n x n
 };
 
 // one-call form (tests)

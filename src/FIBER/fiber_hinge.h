@@ -48,9 +48,18 @@ inline Eigen::Vector3d hinge_deviation(const Eigen::Quaterniond &Q, const Eigen:
   Eigen::Quaterniond D = Qeq.conjugate() * Q;
   if (D.w() < 0) D.coeffs() *= -1.0;
   const Eigen::Vector3d v = D.vec();
-  const double s = v.norm();
-  if (s < 1e-8) return 2.0 * v / D.w();    // Log to O(s^3) = round-off here
-  return (2.0 * std::atan2(s, D.w()) / s) * v;
+  const double s2 = v.squaredNorm(), w = D.w();
+  // psi = 2 atan(s/w)/s v: for the small deviations of every step (t = s/w
+  // < 0.1, rotations below 0.2 rad) the series of atan(t)/t to t^16 is exact
+  // to round-off (next term < 1e-17) and saves the atan2 call
+  const double t2 = s2 / (w * w);
+  if (t2 < 0.01) {
+    const double a = 1.0 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9 - t2 * (1.0 / 11 -
+                     t2 * (1.0 / 13 - t2 * (1.0 / 15 - t2 / 17)))))));
+    return (2.0 * a / w) * v;
+  }
+  const double s = std::sqrt(s2);
+  return (2.0 * std::atan2(s, w) / s) * v;
 }
 
 // Y_j = R_j diag(kb, kb, kt) psi_j, lab frame: torque +Y on segment j-1, -Y on j

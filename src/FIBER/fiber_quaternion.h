@@ -23,6 +23,7 @@ inline void quat_advance(double q[4], const double omega[3], double dt)
 {
   const double wx = omega[0] * dt, wy = omega[1] * dt, wz = omega[2] * dt;
   const double theta = std::sqrt(wx * wx + wy * wy + wz * wz);
+  if (theta == 0.0) return;    // no rotation: q stays exactly as it is
   const double half = 0.5 * theta, h2 = half * half;
   // s = sin(half)/theta and c = cos(half). A step rotates by |omega| dt << 1,
   // where the Taylor series to h^8 is exact to round-off (truncation
@@ -39,7 +40,11 @@ inline void quat_advance(double q[4], const double omega[3], double dt)
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   double r[4] = {dw * w - dx * x - dy * y - dz * z, dw * x + dx * w + dy * z - dz * y,
                  dw * y - dx * z + dy * w + dz * x, dw * z + dx * y - dy * x + dz * w};
-  const double inv = 1.0 / std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  // the update of a unit q is unit to round-off: one Newton step for
+  // 1/sqrt(n2) near 1, (3 - n2)/2, is then exact (error (n2 - 1)^2) and
+  // spares the square root and the division of every segment and step
+  const double n2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3];
+  const double inv = std::fabs(n2 - 1.0) < 1e-6 ? 0.5 * (3.0 - n2) : 1.0 / std::sqrt(n2);
   for (int k = 0; k < 4; ++k) q[k] = r[k] * inv;
 }
 

@@ -159,6 +159,34 @@ void FiberSolveExchange::fill_link(VelocitySolve &solve, ChainLink &L, int i, co
   L.T = vec(a.torque[i]);
 }
 
+/* a segment of a clustered fiber as it is gathered: its link in the
+   fiber's frame, the rest rotation of the joint before it, the hinge
+   constants of the joint after it */
+
+FiberSolveExchange::Segment FiberSolveExchange::segment_of(const ChainLink &K, int i, std::int64_t fiber,
+                                                           std::int64_t head, int position, int length,
+                                                           const double *rest, double kb, double kt) const
+{
+  Segment g;
+  g.tag = atom->tag[i];
+  g.fiber = fiber;
+  g.head = head;
+  g.position = position;
+  g.length = length;
+  for (int k = 0; k < 3; k++) {
+    g.x[k] = K.x[k];
+    g.F[k] = K.F[k];
+    g.T[k] = K.T[k];
+  }
+  g.q[0] = K.q.w(), g.q[1] = K.q.x(), g.q[2] = K.q.y(), g.q[3] = K.q.z();
+  g.l = K.l;
+  g.radius = a.radius[i];
+  for (int k = 0; k < 4; k++) g.rest[k] = rest[k];
+  g.kb = kb;
+  g.kt = kt;
+  return g;
+}
+
 /* ----------------------------------------------------------------------
    3. this rank's fibers (fix fiber/joint's list): unwrapped, projected at
    the end of a step; unclustered ones become chains of the solve, clustered
@@ -172,59 +200,43 @@ double FiberSolveExchange::add_local_chains(VelocitySolve &solve, bool project)
   const FiberNumerics::FiberChainList &L = joint->chains();
   double **x = a.x, **rest = a.rest;
   const double *h = domain->h;
-  const int nlocal = atom->nlocal;
-  double max_gap = 0.0;
+  double gap2 = 0.0;
   for (int c = 0; c < L.size(); c++) {
     const int e0 = L.first[c], n = L.length(c);
-    links.resize(n);
-    dx.resize(n);
+    const bool clustered = fiber_clustered(L.fiber[c]);
+    // unclustered fibers straight into the solve, clustered ones to gather
+    ChainLink *lk;
+    if (clustered) {
+      links.resize(n);
+      lk = links.data();
+    } else {
+      const int b0 = solve.add_chain(n, e0);
+      chain_fiber.push_back(L.fiber[c]);
+      lk = &solve.body(b0);
+      for (int s = 0; s + 1 < n; s++) solve.joint(b0 + s) = {FiberNumerics::to_eigen(rest[L.atom[e0 + s + 1]]), L.kb[e0 + s], L.kt[e0 + s]};
+    }
     for (int s = 0; s < n; s++)
-      fill_link(solve, links[s], L.atom[e0 + s], vec(x[L.atom[e0 + s]]) + FiberNumerics::lattice_vector(h, L.image[e0 + s]));
-    for (int s = 0; s + 1 < n; s++) {
-      const ChainLink &a = links[s], &b = links[s + 1];
-      max_gap = std::max(max_gap, ((a.x + a.l * a.p) - (b.x - b.l * b.p)).norm());
-    }
+      fill_link(solve, lk[s], L.atom[e0 + s], vec(x[L.atom[e0 + s]]) + FiberNumerics::lattice_vector(h, L.image[e0 + s]));
+    for (int s = 0; s + 1 < n; s++)
+      gap2 = std::max(gap2, ((lk[s].x + lk[s].l * lk[s].p) - (lk[s + 1].x - lk[s + 1].l * lk[s + 1].p)).squaredNorm());
     if (project) {
-      FiberNumerics::project_chain(links.data(), n, dx.data());
+      dx.resize(n);
+      FiberNumerics::project_chain(lk, n, dx.data());
       for (int s = 0; s < n; s++) {
-        const int i = L.atom[e0 + s];
-        links[s].x += dx[s];
-        for (int k = 0; k < 3; k++) result[i][6 + k] += dx[s][k];
+        double *r = result[L.atom[e0 + s]];
+        lk[s].x += dx[s];
+        r[6] += dx[s][0];
+        r[7] += dx[s][1];
+        r[8] += dx[s][2];
       }
     }
-    if (fiber_clustered(L.fiber[c])) {
-      for (int s = 0; s < n; s++) {
-        const int i = L.atom[e0 + s];
-        const ChainLink &K = links[s];
-        Segment g;
-        g.tag = atom->tag[i];
-        g.fiber = L.fiber[c];
-        g.head = L.head[c];
-        g.position = s;
-        g.length = n;
-        for (int k = 0; k < 3; k++) {
-          g.x[k] = K.x[k];
-          g.F[k] = K.F[k];
-          g.T[k] = K.T[k];
-        }
-        g.q[0] = K.q.w(), g.q[1] = K.q.x(), g.q[2] = K.q.y(), g.q[3] = K.q.z();
-        g.l = K.l;
-        g.radius = a.radius[i];
-        for (int k = 0; k < 4; k++) g.rest[k] = rest[i][k];
-        g.kb = L.kb[e0 + s];
-        g.kt = L.kt[e0 + s];
-        mine.push_back(g);
-      }
-      continue;
-    }
-    const int b0 = solve.add_chain(n, e0);
-    chain_fiber.push_back(L.fiber[c]);
+    if (!clustered) continue;
     for (int s = 0; s < n; s++) {
-      solve.body(b0 + s) = links[s];
-      if (s + 1 < n) solve.joint(b0 + s) = {FiberNumerics::to_eigen(rest[L.atom[e0 + s + 1]]), L.kb[e0 + s], L.kt[e0 + s]};
+      const int i = L.atom[e0 + s];
+      mine.push_back(segment_of(lk[s], i, L.fiber[c], L.head[c], s, n, rest[i], L.kb[e0 + s], L.kt[e0 + s]));
     }
   }
-  return max_gap;
+  return std::sqrt(gap2);
 }
 
 /* ----------------------------------------------------------------------
@@ -238,24 +250,10 @@ void FiberSolveExchange::gather_clustered(VelocitySolve &solve)
   double **x = a.x;
   for (int i = 0; i < atom->nlocal; i++) {
     if (!fiber_clustered(atom->molecule[i]) || (joint && (prev[i] || next[i]))) continue;
-    Segment g;
     ChainLink K;
     fill_link(solve, K, i, vec(x[i]));
-    g.tag = g.head = atom->tag[i];
-    g.fiber = atom->molecule[i];
-    g.position = 0;
-    g.length = 1;
-    for (int k = 0; k < 3; k++) {
-      g.x[k] = K.x[k];
-      g.F[k] = K.F[k];
-      g.T[k] = K.T[k];
-    }
-    g.q[0] = K.q.w(), g.q[1] = K.q.x(), g.q[2] = K.q.y(), g.q[3] = K.q.z();
-    g.l = K.l;
-    g.radius = a.radius[i];
-    for (double &r : g.rest) r = 0.0;
-    g.kb = g.kt = 0.0;
-    mine.push_back(g);
+    const double none[4] = {0.0, 0.0, 0.0, 0.0};
+    mine.push_back(segment_of(K, i, atom->molecule[i], atom->tag[i], 0, 1, none, 0.0, 0.0));
   }
   allgather(mine, gathered);
   block_order.clear();

@@ -111,6 +111,8 @@ class FiberSolveExchange : protected Pointers {
   } a;
   void fill_link(FiberNumerics::VelocitySolve &solve, FiberNumerics::ChainLink &L, int i,
                  const Eigen::Vector3d &x) const;
+  Segment segment_of(const FiberNumerics::ChainLink &K, int i, std::int64_t fiber, std::int64_t head, int position,
+                     int length, const double *rest, double kb, double kt) const;
   double add_local_chains(FiberNumerics::VelocitySolve &solve, bool project);
   void gather_clustered(FiberNumerics::VelocitySolve &solve);
   void add_contacts(FiberNumerics::VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow);

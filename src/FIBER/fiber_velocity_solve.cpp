@@ -102,7 +102,7 @@ bool VelocitySolve::solve_chain(const AmbientFlow &flow, int c, Stage stage)
 /* the cluster whose first chain is c0: its chains' bodies and joints (with
    their hinges), its contacts, one ClusterSolver call */
 
-bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1)
+bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1, Stage stage)
 {
   const bool implicit = hinges == HingeMode::Implicit;
   cbodies.clear();
@@ -142,7 +142,14 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     ccontacts.push_back(L);
     ccontact_of.push_back(q);
   }
-  cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult);
+  // the heun predictor starts from the active set of the step's first solve:
+  // within a step contacts only leave it (MODEL.md 7.5, algorithm A)
+  const bool warm = stage == Stage::Predictor && kept_layout == layout && kept_states.size() == contacts.size();
+  if (warm) {
+    cstart.resize(ccontact_of.size());
+    for (size_t k = 0; k < ccontact_of.size(); k++) cstart[k] = kept_states[ccontact_of[k]];
+  }
+  cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult, warm ? cstart.data() : nullptr);
   if (!cresult.ok) return false;
   for (size_t k = 0; k < cbody_of.size(); k++) {
     Fc[cbody_of[k]] = cresult.Fc[k];
@@ -203,7 +210,7 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
     int k1 = k0, q1 = q0;
     while (k1 < nk && cluster_of_chain[cluster_chains[k1]] == root) k1++;
     while (q1 < nq && root_of_contact(cluster_contacts[q1]) == root) q1++;
-    if (!solve_cluster(flow, k0, k1, q0, q1)) {
+    if (!solve_cluster(flow, k0, k1, q0, q1, stage)) {
       st.ok = false;
       st.failed_chain = root;
       return false;
@@ -213,6 +220,7 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
   }
   st.cluster_seconds = seconds() - t1;
   if (stage == Stage::Full) {
+    kept_states = states;
     kept_layout = layout;
     kept_hinges = hinges;
     kept_dt = dt;

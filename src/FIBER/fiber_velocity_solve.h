@@ -84,7 +84,7 @@ class VelocitySolve {
   std::vector<ClusterContact> contacts;
   std::vector<int> chain_first, chain_keep, chain_of_body, chain_parent, cluster_of_chain;
   std::vector<Eigen::Vector3d> Fc, Tc;
-  std::vector<ContactState> states;
+  std::vector<ContactState> states, kept_states;    // kept: of the last Full solve
   SolveStats st;
 
   // kept factors and multipliers of chains solved alone (by keep slot)
@@ -105,12 +105,13 @@ class VelocitySolve {
   std::vector<ClusterJoint> cjoints;
   std::vector<ClusterContact> ccontacts;
   std::vector<int> cbody_of, ccontact_of, cluster_chains, cluster_contacts;
+  std::vector<ContactState> cstart;
   ClusterResult cresult;
 
   int find(int c);
   void find_clusters();
   bool solve_chain(const AmbientFlow &flow, int c, Stage stage);
-  bool solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1);    // cluster_chains[k0..k1), cluster_contacts[q0..q1)
+  bool solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1, Stage stage);    // cluster_chains[k0..k1), cluster_contacts[q0..q1)
 };
 
 }    // namespace FiberNumerics

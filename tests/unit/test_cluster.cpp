@@ -382,3 +382,33 @@ TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
   EXPECT_GT(nstick, 0);
   EXPECT_LT(rs.residual, 1e-11);
 }
+
+TEST(Cluster, StartFromAnEarlierActiveSet)
+{
+  // heun's predictor starts from the active set of the step's first solve:
+  // from the final states of the same solve, the result is the same in one
+  // pass; a contact that slid there slides from the start (with mu_k along
+  // its old force)
+  Pair2 s0(5.0, 0.0, 0.3);
+  ClusterResult r0;
+  solve_cluster(still, s0.bodies, {}, s0.contacts, r0);
+  const double needed = r0.contacts[0].f.norm();
+  Pair2 s(0.5 * needed, 0.25 * needed, 0.3);
+  ClusterResult r1, r2;
+  ClusterSolver solver;
+  solver.solve(still, s.bodies, {}, s.contacts, r1);
+  ASSERT_FALSE(r1.contacts[0].stick);
+  EXPECT_EQ(r1.iterations, 2);
+  solver.solve(still, s.bodies, {}, s.contacts, r2, r1.contacts.data());
+  EXPECT_EQ(r2.iterations, 1);
+  EXPECT_FALSE(r2.contacts[0].stick);
+  for (int b = 0; b < 2; b++) {
+    EXPECT_LT((r1.Fc[b] - r2.Fc[b]).norm(), 1e-14) << b;
+    EXPECT_LT((r1.Tc[b] - r2.Tc[b]).norm(), 1e-14) << b;
+  }
+  // a sticking start stays the full solve (contacts can still leave the set)
+  ClusterResult r3;
+  solver.solve(still, s.bodies, {}, s.contacts, r3, r0.contacts.data());
+  EXPECT_EQ(r3.iterations, 2);
+  EXPECT_LT((r3.Fc[1] - r1.Fc[1]).norm(), 1e-14);
+}
