@@ -18,9 +18,11 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "pair_fiber_friction.h"
 #include "update.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstring>
 
@@ -38,11 +40,13 @@ constexpr int NHIST = 9;
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
-    max_stamp(-1), start(nullptr), nmax_start(0)
+    max_stamp(-1), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
+    lamda0(nullptr), nmax_lamda(0)
 {
   double eta0 = -1.0;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
-                            "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>]";
+                            "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
+                            "[predictor refine|solve]";
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -63,6 +67,20 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, fmt::format("Fix fiber/inertialess scheme {} is unknown; allowed: "
                                       "euler (1st order), ab2 (2nd order), heun (2nd order, two "
                                       "solves per step)", val));
+    } else if (key == "predictor") {
+      if (strcmp(val, "refine") == 0) predictor_refine = true;
+      else if (strcmp(val, "solve") == 0) predictor_refine = false;
+      else
+        error->all(FLERR, fmt::format("Fix fiber/inertialess predictor {} is unknown; allowed: refine (heun's "
+                                      "predictor refines the factorisation and the active set of the step's first "
+                                      "solve, the default), solve (it solves again from scratch)", val));
+    } else if (key == "reneighbor") {
+      if (strcmp(val, "flow") == 0) neigh_flow = true;
+      else if (strcmp(val, "lammps") == 0) neigh_flow = false;
+      else
+        error->all(FLERR, fmt::format("Fix fiber/inertialess reneighbor {} is unknown; allowed: flow (rebuild "
+                                      "when segments have moved relative to the flow of the box, the default), "
+                                      "lammps (neigh_modify decides)", val));
     } else if (key == "re_factor" || key == "re") {
       solve.mobility.fixed_re = key == "re";
       solve.mobility.re = utils::numeric(FLERR, val, false, lmp);
@@ -80,6 +98,8 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
   if (eta0 < 0.0) error->all(FLERR, "Fix fiber/inertialess needs the keyword eta0" + usage);
   solve.mobility.eta0 = eta0;
   exchange = new FiberSolveExchange(lmp, this);
+  force_reneighbor = 1;    // the flow-frame check (reneighbor flow)
+  next_reneighbor = -1;
 
   time_integrate = 1;
   comm_forward = FiberSolveExchange::COMM_FORWARD;
@@ -112,14 +132,16 @@ FixFiberInertialess::~FixFiberInertialess()
     memory->destroy(history);
   }
   memory->destroy(start);
+  memory->destroy(lamda0);
   delete exchange;
+  if (neigh_flow && neighbor) neighbor->build_once = saved_build_once;
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixFiberInertialess::setmask()
 {
-  return INITIAL_INTEGRATE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | FINAL_INTEGRATE | POST_NEIGHBOR;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -154,6 +176,18 @@ void FixFiberInertialess::init()
   solve.hinges = joint && joint->hinges_implicit() ? FiberNumerics::HingeMode::Implicit
                                                    : FiberNumerics::HingeMode::Explicit;
   solve.mobility.forget();
+  if (neigh_flow) {
+    // LAMMPS's own check would rebuild every few steps under shear (the
+    // corners of the tilting box move by gdot L_z dt per step): our check in
+    // initial_integrate decides, through next_reneighbor
+    if (!neigh_flow_set) saved_build_once = neighbor->build_once;
+    neigh_flow_set = true;
+    neighbor->build_once = 1;
+    if (comm->me == 0)
+      utils::logmesg(lmp, "fix {} (fiber/inertialess): neighbor lists are rebuilt when segments have moved by "
+                          "half the skin relative to the flow of the box (reneighbor flow); neigh_modify every, "
+                          "delay and check are not used\n", id);
+  }
 
   // Fixes run their setup in the order they were defined: a force fix defined
   // after this one adds its setup force only after our setup solve. The first
@@ -343,6 +377,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   }
   if (scheme == HEUN) {
     heun_step();
+    check_reneighbor();
     return;
   }
 
@@ -358,6 +393,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     history_valid = ab2;
     history_dt = dtv;
     advance_box();
+    check_reneighbor();
     return;
   }
 
@@ -376,6 +412,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     for (int k = 0; k < 3; k++) h[6 + k] = dtv * vbar[k];
   }
   advance_box();
+  check_reneighbor();
 }
 
 /* ----------------------------------------------------------------------
@@ -426,7 +463,7 @@ void FixFiberInertialess::heun_step()
   comm->forward_comm();    // ghosts at the predicted state for the joint solve
   // the predictor's solve: fibers solved alone refine the factorisation of
   // the last full solve (ChainSolver::refine, second order)
-  solve_velocities(VelocitySolve::Stage::Predictor, false, false);
+  solve_velocities(predictor_refine ? VelocitySolve::Stage::Predictor : VelocitySolve::Stage::Full, false, false);
   // corrector from the start of the step
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
@@ -439,6 +476,72 @@ void FixFiberInertialess::heun_step()
     for (int k = 0; k < 4; k++) quat[i][k] = s0[9 + k];
     FiberNumerics::quat_advance(quat[i], wbar, dtv);
   }
+}
+
+/* ----------------------------------------------------------------------
+   reneighbor flow. At a build, every segment's box (lamda) coordinates are
+   kept. An atom moving with the affine flow of the deforming box keeps its
+   lamda coordinates (remap v, MODEL.md 7.6), so its displacement relative
+   to the flow since the build is d_i = H (lamda_i - lamda0_i), H the box
+   matrix now. Two atoms within the pair cutoff r_c now, r = F r0 + n with
+   F = H H0^-1 and |n| <= 2 max |d_i|, were at |r0| <= |F^-1| (r_c + 2 max
+   |d_i|) at the build: they are in the list while that is below r_c + skin
+   (and so are the ghosts: the ghost cutoff is at least r_c + skin). The
+   check rebuilds at the first step past that bound, a strict bound for any
+   deformation, and the same as LAMMPS's skin/2 rule in a box at rest.
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::post_neighbor()
+{
+  if (!neigh_flow) return;
+  if (atom->nmax > nmax_lamda) {
+    nmax_lamda = atom->nmax;
+    memory->grow(lamda0, nmax_lamda, 3, "fiber/inertialess:lamda0");
+  }
+  double **x = atom->x;
+  const double *hi = domain->h_inv, *lo = domain->boxlo;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double d0 = x[i][0] - lo[0], d1 = x[i][1] - lo[1], d2 = x[i][2] - lo[2];
+    lamda0[i][0] = hi[0] * d0 + hi[5] * d1 + hi[4] * d2;
+    lamda0[i][1] = hi[1] * d1 + hi[3] * d2;
+    lamda0[i][2] = hi[2] * d2;
+  }
+  for (int k = 0; k < 6; k++) h_build[k] = domain->h[k];
+}
+
+void FixFiberInertialess::check_reneighbor()
+{
+  if (!neigh_flow || !lamda0) return;
+  // a box flip of fix deform happens at a rebuild (its pre_exchange). It asks
+  // for one at the next step from its end_of_step, which advance_box has just
+  // called for this step, and would call again next step, pushing the request
+  // on: rebuild now, when the flipped box is due
+  if (deform && deform->next_reneighbor == update->ntimestep + 1) {
+    next_reneighbor = update->ntimestep;
+    return;
+  }
+  double **x = atom->x;
+  const double *h = domain->h, *lo = domain->boxlo;
+  double dmax2 = 0.0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    const double *l = lamda0[i];
+    const double dx = x[i][0] - (lo[0] + h[0] * l[0] + h[5] * l[1] + h[4] * l[2]);
+    const double dy = x[i][1] - (lo[1] + h[1] * l[1] + h[3] * l[2]);
+    const double dz = x[i][2] - (lo[2] + h[2] * l[2]);
+    dmax2 = std::max(dmax2, dx * dx + dy * dy + dz * dz);
+  }
+  double d, dloc = std::sqrt(dmax2);
+  MPI_Allreduce(&dloc, &d, 1, MPI_DOUBLE, MPI_MAX, world);
+  // |F^-1| = |H0 H^-1|, the largest singular value
+  Eigen::Matrix3d H, H0;
+  H << h[0], h[5], h[4], 0, h[1], h[3], 0, 0, h[2];
+  H0 << h_build[0], h_build[5], h_build[4], 0, h_build[1], h_build[3], 0, 0, h_build[2];
+  const Eigen::Matrix3d G = H0 * H.inverse();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(G.transpose() * G, Eigen::EigenvaluesOnly);
+  const double norm = std::sqrt(eig.eigenvalues().maxCoeff());
+  const double skin = neighbor->skin, rc = neighbor->cutneighmax - skin;
+  if (norm * (rc + 2.0 * d) >= rc + skin) next_reneighbor = update->ntimestep;
 }
 
 void FixFiberInertialess::advance_box()

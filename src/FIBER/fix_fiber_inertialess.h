@@ -50,6 +50,8 @@ class FixFiberInertialess : public Fix {
   int setmask() override;
   void init() override;
   void setup(int) override;
+  void setup_post_neighbor() override { post_neighbor(); }
+  void post_neighbor() override;
   void initial_integrate(int) override;
   void final_integrate() override;
   void reset_dt() override;
@@ -102,6 +104,16 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   double times[3], t_fix;
   bigint max_stamp;
+
+  // reneighbor flow: box coordinates of the owned atoms and the box at the
+  // last neighbor-list build
+  bool neigh_flow, neigh_flow_set;
+  bool predictor_refine;    // heun: the predictor reuses the step's first solve
+  int saved_build_once;
+  double **lamda0;
+  int nmax_lamda;
+  double h_build[6];
+  void check_reneighbor();
 
   // Heun: the state at the start of the step (owned atoms, grown to nmax)
   double **start;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -48,8 +49,11 @@ class Lammps {
  public:
   Lammps()
   {
-    const char *args[] = {"fibertest", "-log", "none", "-screen", "none", "-nocite"};
-    lmp = new LAMMPS_NS::LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
+    // FIBER_TEST_SCREEN=1 shows LAMMPS's output (and its ERROR lines)
+    const char *show = std::getenv("FIBER_TEST_SCREEN");
+    const bool screen = show && *show && std::strcmp(show, "0") != 0;
+    const char *args[] = {"fibertest", "-log", "none", "-nocite", "-screen", "none"};
+    lmp = new LAMMPS_NS::LAMMPS(screen ? 4 : 6, const_cast<char **>(args), MPI_COMM_WORLD);
     LAMMPS_NS::fiber_register_styles(lmp);
   }
   ~Lammps() { delete lmp; }

@@ -10,6 +10,7 @@
 
 #include "atom_vec_fiberseg.h"
 #include "domain.h"
+#include "neighbor.h"
 #include "update.h"
 #include "fiber_quaternion.h"
 #include "fiber_segment_contact.h"
@@ -252,7 +253,7 @@ TEST(Friction, ContactThroughAShearedBoundary)
 namespace {
 // rods in a small sheared box, dense enough for contacts; 'perm' renumbers them
 void rod_suspension(Lammps &L, const std::string &name, const std::string &coeff, int steps, bool reverse = false,
-                    int ntypes = 1, const std::string &pair = "pair_style fiber/friction")
+                    int ntypes = 1, const std::string &pair = "pair_style fiber/friction", const std::string &move = "")
 {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -287,10 +288,43 @@ void rod_suspension(Lammps &L, const std::string &name, const std::string &coeff
   L.cmds("units lj\natom_style fiberseg\nread_data " + tmp(name) +
          "\ncomm_modify cutoff 2.5\nspecial_bonds lj 0.0 1.0 1.0\n" + pair + "\n" + coeff +
          "\ntimestep 0.002\nfix flow all deform 1 xz erate 1.0 remap v flip yes"
-         "\nfix move all fiber/inertialess eta0 1.0 scheme ab2\ncompute P all pair fiber/friction"
+         "\nfix move all fiber/inertialess eta0 1.0 scheme ab2" + move + "\ncompute P all pair fiber/friction"
          "\nthermo_style custom step c_P[1] f_move[5] f_move[6]\nthermo 50\nrun " + std::to_string(steps));
 }
 }    // namespace
+
+TEST(Friction, ReneighborFlowKeepsTheListsExact)
+{
+  // the flow-frame check of fix fiber/inertialess (reneighbor flow, the
+  // default) against lists rebuilt at every step: a dense sheared rod
+  // suspension in contact follows the same trajectory (to the round-off of
+  // the order of the pairs) with far fewer builds
+  Lammps A, B;
+  const std::string coeff = "pair_coeff * * scaled 900 20";
+  rod_suspension(A, "rnf_a.data", coeff, 10);
+  const LAMMPS_NS::bigint a0 = A.lmp->neighbor->ncalls;
+  A.cmd("run 1500");
+  rod_suspension(B, "rnf_b.data", coeff, 10, false, 1, "pair_style fiber/friction", " reneighbor lammps");
+  B.cmd("neigh_modify every 1 delay 0 check no");
+  const LAMMPS_NS::bigint b0 = B.lmp->neighbor->ncalls;
+  B.cmd("run 1500");
+  const LAMMPS_NS::bigint builds_a = A.lmp->neighbor->ncalls - a0, builds_b = B.lmp->neighbor->ncalls - b0;
+  EXPECT_GT(A.lmp->force->pair->pvector[0], 0.0);    // rods in contact
+  double worst = 0.0;
+  for (int tag = 1; tag <= 40; tag++)
+    for (int k = 0; k < 3; k++)
+      worst = std::max(worst, std::fabs(A.lmp->atom->x[A.local(tag)][k] - B.lmp->atom->x[B.local(tag)][k]));
+  std::printf("[ reneighbor ] builds %lld (flow) and %lld (every step); largest position difference %.3e\n",
+              static_cast<long long>(builds_a), static_cast<long long>(builds_b), worst);
+  EXPECT_LT(worst, 1e-9);
+  // strain 3 in a cell of 4: the box has flipped (fix deform flips at a
+  // rebuild, which the check must give it), in both runs alike
+  EXPECT_LE(std::fabs(A.lmp->domain->xz), 0.5 * A.lmp->domain->xprd + 1e-12);
+  EXPECT_EQ(A.lmp->domain->xz, B.lmp->domain->xz);
+  EXPECT_GE(builds_b, 1499);    // every step
+  EXPECT_GT(builds_a, 1);
+  EXPECT_LT(builds_a, builds_b / 4);
+}
 
 TEST(Friction, ZeroStaticFrictionIsFrictionlessExactly)
 {

@@ -34,7 +34,6 @@ atom_style fiberseg
 bond_style zero
 read_data fibers.data
 bond_coeff *
-comm_modify cutoff 11
 timestep 0.01
 fix flow all deform 1 xz erate 1.0 remap v flip yes
 fix push all addforce 0.0 0.01 0.02
@@ -58,9 +57,12 @@ CONTACTS = SCRIPT.replace("comm_modify cutoff 2.5\n", "special_bonds lj 0.0 1.0 
 
 
 # jointed fibers in frictional contact: clusters of fibers on several ranks,
-# solved by every rank (implicit hinges, implicit normal force, heun)
+# solved by every rank (implicit hinges, implicit normal force, heun with its
+# refined predictor). The fibers are solved by the rank of their middle
+# segment with the ghost cutoff fix fiber/joint sets (half a fiber), and the
+# neighbor lists are rebuilt by the flow-frame check of fix fiber/inertialess
 FRICTION = FIBERS.replace("fix push all addforce 0.0 0.01 0.02\n", "").replace(
-    "comm_modify cutoff 11\n", "comm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\n"
+    "bond_coeff *\n", "bond_coeff *\nspecial_bonds lj 0.0 1.0 1.0\n"
     "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 20 20\n").replace(
     "fix move all fiber/inertialess eta0 1.0 scheme {scheme}", "fix move all fiber/inertialess eta0 1.0").replace(
     "f_joint[1] f_joint[2]", "f_joint[1] f_joint[2] c_sig[13] f_move[5] f_move[6] f_move[9] f_move[10] f_move[11]")
