@@ -40,9 +40,13 @@ constexpr double DEFAULT_AHC = 20.0;
 // effect the paper does not find (pair doc, "Friction range")
 constexpr double DEFAULT_AHF = 5.0;
 // normal implicit: by default contacts whose gap relaxation rate times dt
-// exceeds this get the implicit row; below it the explicit step errs by less
-// than (rate dt)^2 / 2 relative per step
-constexpr double DEFAULT_IMPLICIT_RATE_DT = 0.05;
+// exceeds 1 get the implicit row. Below it the explicit step of the contact
+// is stable with a margin of 2 (euler, heun) and damps it to at most half per
+// step; eta_sp of the base scene has the same error for thresholds 0 to 2 at
+// dt gdot = 0.004 and 0.01 (bench_friction, bench/README.md), and fewer
+// implicit rows mean fewer and smaller clusters in the velocity solve
+// (0.05 before: most loaded contacts had rows, at a quarter more step cost)
+constexpr double DEFAULT_IMPLICIT_RATE_DT = 1.0;
 }    // namespace
 
 /* ---------------------------------------------------------------------- */
@@ -128,7 +132,7 @@ void PairFiberFriction::settings(int narg, char **arg)
       implicit_rate_dt = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
       if (!(implicit_rate_dt >= 0.0))
         error->all(FLERR, fmt::format("Pair style fiber/friction implicit_rate = {} is not allowed; it must be "
-                                      ">= 0 (default 0.05; 0: every contact in the cutoff)", arg[iarg + 1]));
+                                      ">= 0 (default 1; 0: every contact in the cutoff)", arg[iarg + 1]));
     } else if (key == "normal") {
       if (strcmp(arg[iarg + 1], "explicit") == 0) normal_implicit = 0;
       else if (strcmp(arg[iarg + 1], "implicit") == 0) normal_implicit = 1;
