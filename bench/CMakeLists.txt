@@ -18,3 +18,8 @@ add_executable(bench_friction bench_friction.cpp)
 target_compile_definitions(bench_friction PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
 target_link_libraries(bench_friction PRIVATE fiber)
 set_target_properties(bench_friction PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+
+add_executable(bench_step bench_step.cpp)
+target_compile_definitions(bench_step PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
+target_link_libraries(bench_step PRIVATE fiber)
+set_target_properties(bench_step PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")

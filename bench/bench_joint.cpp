@@ -44,7 +44,7 @@ void fiber_setup(Instance &L, const std::string &data, const char *scheme, const
   L.cmd("bond_style zero");
   L.cmd("read_data " + data);
   L.cmd("bond_coeff *");
-  L.cmd("comm_modify cutoff 11");
+  L.cmd("comm_modify cutoff 11");    // ghost images for the end-to-end axis of the measurement
   L.cmd("timestep " + std::to_string(dt));
   L.cmd("fix flow all deform 1 xz erate 1.0 remap v");
   L.cmd(std::string("fix move all fiber/inertialess eta0 1.0 scheme ") + scheme);
@@ -103,20 +103,24 @@ int main(int argc, char **argv)
                             Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(-0.15, 0.4, 0.9).normalized()),
                             {30, 30, 30}}});
   std::printf("# one fiber, N_seg 5, r_p 75, S_eff 0.05: period vs closed form T gdot = %.4f\n", T);
-  std::printf("%-6s %-9s %9s %12s %12s %12s %16s\n", "scheme", "hinges", "dt*gdot", "T_sim", "rel.error", "C change",
+  std::printf("%-20s %-9s %9s %12s %12s %12s %16s\n", "scheme", "hinges", "dt*gdot", "T_sim", "rel.error", "C change",
               "wall s/strain");
   struct Row {
     const char *scheme, *hinges;
     double dt;
   };
+  // heun: the predictor refines the step's first factorisation (default) or
+  // solves again ("predictor solve")
   std::vector<Row> rows = {{"euler", "implicit", 0.04}, {"euler", "implicit", 0.02}, {"euler", "implicit", 0.01},
                            {"euler", "implicit", 0.005}, {"heun", "implicit", 0.04},  {"heun", "implicit", 0.02},
-                           {"heun", "implicit", 0.01},   {"euler", "explicit", 4e-4}, {"ab2", "explicit", 2e-4}};
+                           {"heun", "implicit", 0.01},   {"heun predictor solve", "implicit", 0.04},
+                           {"heun predictor solve", "implicit", 0.02}, {"heun predictor solve", "implicit", 0.01},
+                           {"euler", "explicit", 4e-4}, {"ab2", "explicit", 2e-4}};
   if (quick) rows = {{"euler", "implicit", 0.02}, {"heun", "implicit", 0.02}};
   for (const Row &r : rows) {
     double wall, drift;
     const double Tm = period(one, r.scheme, r.hinges, r.dt, T, wall, reff, drift);
-    std::printf("%-6s %-9s %9.4g %12.4f %12.3e %12.3e %16.4e\n", r.scheme, r.hinges, r.dt, Tm, Tm / T - 1, drift, wall);
+    std::printf("%-20s %-9s %9.4g %12.4f %12.3e %12.3e %16.4e\n", r.scheme, r.hinges, r.dt, Tm, Tm / T - 1, drift, wall);
   }
 
   // 200 fibers on a lattice (no contacts), random orientations

@@ -111,9 +111,7 @@ class SuspensionScene:
                       "read_data       data.fibers"]
         lines += ["bond_coeff      *",
                   "special_bonds   lj 0.0 1.0 1.0          # joined segments do not interact",
-                  f"comm_modify     cutoff {self.length + 1:g}              # a whole fiber in the ghost cutoff",
-                  "atom_modify     sort 0 0.0",
-                  "neigh_modify    delay 0 every 1 check yes"]
+                  "atom_modify     sort 0 0.0"]
         fr = f" friction_cutoff {b:.10g}" if self.friction == "gap" else ""
         lines += [f"pair_style      fiber/friction normal implicit{fr}",
                   f"pair_coeff      * * scaled 900 20 {self.mu_s:g} 0.0",
