@@ -23,3 +23,6 @@ add_executable(bench_step bench_step.cpp)
 target_compile_definitions(bench_step PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
 target_link_libraries(bench_step PRIVATE fiber)
 set_target_properties(bench_step PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
+
+add_executable(bench_chain bench_chain.cpp)
+target_link_libraries(bench_chain PRIVATE fiber_numerics)

@@ -79,7 +79,7 @@ void VelocitySolve::find_clusters()
 
 bool VelocitySolve::solve_chain(const AmbientFlow &flow, int c, Stage stage)
 {
-  const int first = chain_first[c], n = (c + 1 < chain_count() ? chain_first[c + 1] : body_count()) - first;
+  const int first = chain_first[c], n = chain_length(c);
   const int slot = chain_keep[c];
   ChainKeep keep;
   if (slot >= 0) keep = {&keep_f3[slot], &keep_l3[slot], &keep_f6[slot], &keep_l6[slot], &keep_q[slot]};
@@ -92,11 +92,90 @@ bool VelocitySolve::solve_chain(const AmbientFlow &flow, int c, Stage stage)
                        slot >= 0 ? &keep : nullptr);
     if (slot >= 0) keep_ok[slot] = d.ok;
   }
+  add_diagnostics(d);
+  return d.ok;
+}
+
+void VelocitySolve::add_diagnostics(const ChainDiagnostics &d)
+{
   st.joint_gap = std::max(st.joint_gap, d.max_gap);
   st.joint_residual = std::max(st.joint_residual, d.max_residual);
   st.hinge_psi = std::max(st.hinge_psi, d.max_psi);
   st.joints += d.njoints;
-  return d.ok;
+}
+
+bool VelocitySolve::solve_batch(const AmbientFlow &flow, int b, bool refine)
+{
+  const int *ch = &batch_chains[LANES * b];
+  const int n = chain_length(ch[0]);
+  const ChainLink *lp[LANES];
+  const ChainJoint *jp[LANES];
+  Eigen::Vector3d *Fp[LANES], *Tp[LANES];
+  for (int c = 0; c < LANES; c++) {
+    const int first = chain_first[ch[c]];
+    lp[c] = &bodies[first], jp[c] = &joints[first], Fp[c] = &Fc[first], Tp[c] = &Tc[first];
+  }
+  ChainDiagnostics d[LANES];
+  if (refine) batch_solver.refine(flow, lp, jp, n, dt, Fp, Tp, d, batch_keep[b]);
+  else if (!batch_solver.solve(flow, lp, jp, n, dt, Fp, Tp, d, &batch_keep[b])) return false;
+  for (int c = 0; c < LANES; c++) {
+    add_diagnostics(d[c]);
+    chain_done[ch[c]] = 1;
+  }
+  return true;
+}
+
+/* the chains touched by no contact: the heun predictor refines the batches of
+   the Full solve whose four chains are still alone; the other chains with
+   implicit hinges and more than one link go in batches of four of the same
+   length (a Full solve keeps them), the rest one by one */
+
+bool VelocitySolve::solve_chains(const AmbientFlow &flow, Stage stage)
+{
+  const int nch = chain_count();
+  chain_done.assign(nch, 0);
+  const bool same = kept_layout == layout && kept_hinges == hinges && kept_dt == dt;
+  const bool batches = hinges == HingeMode::Implicit;
+  if (stage == Stage::Predictor && same && batches) {
+    const int nb = static_cast<int>(batch_chains.size()) / LANES;
+    for (int b = 0; b < nb; b++) {
+      bool alone = true;
+      for (int c = 0; c < LANES; c++) alone = alone && cluster_of_chain[batch_chains[LANES * b + c]] < 0;
+      if (alone) solve_batch(flow, b, true);
+    }
+  } else if (batches) {
+    batch_chains.clear();
+    for (auto &w : waiting) w.clear();
+    for (int c = 0; c < nch; c++) {
+      const int n = chain_length(c);
+      if (cluster_of_chain[c] >= 0 || n < 2 || chain_keep[c] < 0) continue;
+      if (static_cast<int>(waiting.size()) <= n) waiting.resize(n + 1);
+      std::vector<int> &w = waiting[n];
+      w.push_back(c);
+      if (static_cast<int>(w.size()) < LANES) continue;
+      const int b = static_cast<int>(batch_chains.size()) / LANES;
+      batch_chains.insert(batch_chains.end(), w.begin(), w.end());
+      w.clear();
+      if (static_cast<int>(batch_keep.size()) <= b) batch_keep.resize(b + 1);
+      if (!solve_batch(flow, b, false)) batch_chains.resize(LANES * b);    // one by one below
+    }
+  }
+  for (int c = 0; c < nch; c++) {
+    if (cluster_of_chain[c] >= 0) {
+      if (chain_keep[c] >= 0) keep_ok[chain_keep[c]] = 0;
+      continue;
+    }
+    if (chain_done[c]) {
+      if (chain_keep[c] >= 0) keep_ok[chain_keep[c]] = 0;    // kept in its batch instead
+      continue;
+    }
+    if (!solve_chain(flow, c, stage)) {
+      st.ok = false;
+      st.failed_chain = c;
+      return false;
+    }
+  }
+  return true;
 }
 
 /* the cluster whose first chain is c0: its chains' bodies and joints (with
@@ -111,7 +190,7 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
   cbody_of.clear();
   for (int k = k0; k < k1; k++) {
     const int c = cluster_chains[k];
-    const int first = chain_first[c], n = (c + 1 < chain_count() ? chain_first[c + 1] : body_count()) - first;
+    const int first = chain_first[c], n = chain_length(c);
     const int base = static_cast<int>(cbodies.size());
     for (int s = 0; s < n; s++) {
       const ChainLink &L = bodies[first + s];
@@ -180,19 +259,10 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
   states.assign(contacts.size(), {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
   const double t0 = seconds();
   find_clusters();
+  if (!solve_chains(flow, stage)) return false;
   cluster_chains.clear();
-  for (int c = 0; c < nch; c++) {
-    if (cluster_of_chain[c] >= 0) {
-      cluster_chains.push_back(c);
-      if (chain_keep[c] >= 0) keep_ok[chain_keep[c]] = 0;
-      continue;
-    }
-    if (!solve_chain(flow, c, stage)) {
-      st.ok = false;
-      st.failed_chain = c;
-      return false;
-    }
-  }
+  for (int c = 0; c < nch; c++)
+    if (cluster_of_chain[c] >= 0) cluster_chains.push_back(c);
   const double t1 = seconds();
   st.chain_seconds = t1 - t0;
   // chains and contacts grouped by cluster (its first chain), each group in

@@ -5,7 +5,8 @@
 // between segments (static friction and implicit normal rows). The solve
 // owns the segment mobility and splits the rows into independent
 // components: a chain touched by no contact row is solved alone by its
-// block-tridiagonal factorisation; chains linked by contacts form a cluster
+// block-tridiagonal factorisation (with implicit hinges, four chains of the
+// same length at a time: fiber_chain_batch.h); chains linked by contacts form a cluster
 // solved together (fiber_cluster.h). The results are the constraint forces
 // and torques on every segment (joints, hinges, friction, changes of
 // implicit normal forces); the caller turns them into velocities.
@@ -16,6 +17,7 @@
 #define FIBER_VELOCITY_SOLVE_H
 
 #include "fiber_chain.h"
+#include "fiber_chain_batch.h"
 #include "fiber_cluster.h"
 #include "fiber_mobility.h"
 
@@ -99,6 +101,14 @@ class VelocitySolve {
   double kept_dt = 0.0;
 
   ChainSolver chain_solver;
+  // chains solved alone four at a time (implicit hinges): the batches of the
+  // last Full solve (chain indices) and their kept factors, refined together
+  // in the predictor when the four are still alone
+  ChainBatchSolver batch_solver;
+  std::vector<std::vector<int>> waiting;     // by length: chains not yet in a batch
+  std::vector<int> batch_chains;             // LANES per batch
+  std::vector<ChainBatchSolver::Keep> batch_keep;
+  std::vector<char> chain_done;
   ClusterSolver cluster_solver;
   // one cluster's input and result (workspace)
   std::vector<ClusterBody> cbodies;
@@ -110,7 +120,13 @@ class VelocitySolve {
 
   int find(int c);
   void find_clusters();
+  int chain_length(int c) const { return (c + 1 < chain_count() ? chain_first[c + 1] : body_count()) - chain_first[c]; }
   bool solve_chain(const AmbientFlow &flow, int c, Stage stage);
+  // the four chains of batch_chains[LANES b ..]: a full solve kept in
+  // batch_keep[b], or the refinement of it; false: solve them one by one
+  bool solve_batch(const AmbientFlow &flow, int b, bool refine);
+  void add_diagnostics(const ChainDiagnostics &d);
+  bool solve_chains(const AmbientFlow &flow, Stage stage);
   bool solve_cluster(const AmbientFlow &flow, int k0, int k1, int q0, int q1, Stage stage);    // cluster_chains[k0..k1), cluster_contacts[q0..q1)
 };
 
