@@ -93,11 +93,16 @@ struct Cost {
   int natoms = 0;
 };
 
-// time 'steps' steps after a 10-step warm-up; keep the fastest repeat
+// time 'steps' steps after the warm-up; keep the fastest repeat. The fiber
+// scenes start from random, overlapping fibers: for the first ~10 strain
+// units contacts are many and strong and the step costs up to 1.5x the
+// steady state of the rest of a run (which is what a study pays), so the
+// warm-up is 2500 steps (strain 10)
+int warmup = 2500;
 void measure(const std::string &setup, int steps, bool fibers, Cost &best)
 {
   Instance L;
-  L.cmds(setup + "run 10\n");
+  L.cmds(setup + "run " + std::to_string(warmup) + "\n");
   const bigint builds0 = L.lmp->neighbor->ncalls;
   const double t0 = now();
   L.cmd("run " + std::to_string(steps));
@@ -144,6 +149,7 @@ int main(int argc, char **argv)
     if (std::strcmp(argv[a], "implicit_rate") == 0 && a + 1 < argc) pair_options = std::string(" implicit_rate ") + argv[++a];
   }
   const int steps = quick ? 200 : 1000, repeats = quick ? 1 : 3;
+  if (quick) warmup = 10;
   std::string d2;
   if (me == 0) d2 = fiber_data(2);
   MPI_Barrier(MPI_COMM_WORLD);
@@ -159,9 +165,9 @@ int main(int argc, char **argv)
     measure(granular_scene(g800), steps, false, gr);
   }
   if (me == 0) {
-    std::printf("# 1. base scene, 160 fibers x 5 segments, %d steps at dt gdot = %g, %d rank(s), best of %d%s\n", steps,
-                DT, nprocs, repeats, pair_options.c_str());
-    std::printf("| scene | total ns/body-step | fiber solves | clusters (gather, solve) | rest of the fix | pair | "
+    std::printf("# 1. base scene, 160 fibers x 5 segments, %d steps at dt gdot = %g after %d steps of warm-up, %d "
+                "rank(s), best of %d%s\n", steps, DT, warmup, nprocs, repeats, pair_options.c_str());
+    std::printf("| scene | total ns/body-step | fiber solves | gather, clusters, scatter | rest of the fix | pair | "
                 "neighbor lists | comm | builds/step | ghosts/atom |\n|---|---|---|---|---|---|---|---|---|---|\n");
     print_parts("fibers, mu_s 20", fr, steps);
     print_parts("fibers, mu_s 0", nf, steps);

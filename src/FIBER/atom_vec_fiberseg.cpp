@@ -81,42 +81,50 @@ void AtomVecFiberSeg::add_or_repoint(const char *name, void *address, int dataty
 
 /* ---------------------------------------------------------------------- */
 
-static void *peratom_address(Atom *atom, const char *name)
+// the styles look the fields up every step: the index of the last match is
+// tried first (one string comparison instead of one per registered field)
+static void *peratom_address(Atom *atom, const char *name, int &hint)
 {
-  if (!atom->avec || strcmp(atom->atom_style ? atom->atom_style : "", "fiberseg") != 0)
-    return nullptr;
+  if (!atom->avec || !atom->atom_style || strcmp(atom->atom_style, "fiberseg") != 0) return nullptr;
+  if (hint >= 0 && hint < atom->nperatom && strcmp(atom->peratom[hint].name, name) == 0)
+    return atom->peratom[hint].address;
   for (int i = 0; i < atom->nperatom; i++)
-    if (strcmp(atom->peratom[i].name, name) == 0) return atom->peratom[i].address;
+    if (strcmp(atom->peratom[i].name, name) == 0) {
+      hint = i;
+      return atom->peratom[i].address;
+    }
   return nullptr;
 }
 
+static int hint_halflen = -1, hint_quat = -1, hint_rest = -1, hint_prev = -1, hint_next = -1;
+
 double *AtomVecFiberSeg::halflen_of(Atom *atom)
 {
-  void *a = peratom_address(atom, HALFLEN);
+  void *a = peratom_address(atom, HALFLEN, hint_halflen);
   return a ? *static_cast<double **>(a) : nullptr;
 }
 
 double **AtomVecFiberSeg::quat_of(Atom *atom)
 {
-  void *a = peratom_address(atom, QUAT);
+  void *a = peratom_address(atom, QUAT, hint_quat);
   return a ? *static_cast<double ***>(a) : nullptr;
 }
 
 double **AtomVecFiberSeg::rest_of(Atom *atom)
 {
-  void *a = peratom_address(atom, REST);
+  void *a = peratom_address(atom, REST, hint_rest);
   return a ? *static_cast<double ***>(a) : nullptr;
 }
 
 tagint *AtomVecFiberSeg::prev_of(Atom *atom)
 {
-  void *a = peratom_address(atom, PREV);
+  void *a = peratom_address(atom, PREV, hint_prev);
   return a ? *static_cast<tagint **>(a) : nullptr;
 }
 
 tagint *AtomVecFiberSeg::next_of(Atom *atom)
 {
-  void *a = peratom_address(atom, NEXT);
+  void *a = peratom_address(atom, NEXT, hint_next);
   return a ? *static_cast<tagint **>(a) : nullptr;
 }
 
