@@ -9,11 +9,6 @@ target_include_directories(bench_joint PRIVATE ${CMAKE_SOURCE_DIR}/tests/lammps)
 target_link_libraries(bench_joint PRIVATE fiber)
 set_target_properties(bench_joint PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
 
-add_executable(bench_pair bench_pair.cpp)
-target_compile_definitions(bench_pair PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
-target_link_libraries(bench_pair PRIVATE fiber)
-set_target_properties(bench_pair PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")
-
 add_executable(bench_friction bench_friction.cpp)
 target_compile_definitions(bench_friction PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
 target_link_libraries(bench_friction PRIVATE fiber)

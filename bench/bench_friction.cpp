@@ -1,23 +1,16 @@
 // SPDX-License-Identifier: GPL-2.0-only
-// Cost and accuracy of static friction: the paper's base scene (N_seg 5,
-// r_p 75, nL^3 20, zeta 2, theta_eq 0.1, S_eff 0.05, mu_s 20, 160 fibers = 800
-// segments, pair fiber/friction scaled 900 20 20 normal implicit, heun).
-//   1. cost per segment-step, broken down (pair, joint chains, friction
-//      clusters, the rest of the integrator, neighbor lists, communication),
-//      wall time per strain unit, against the same scene without friction and
-//      stock pair gran/hooke/history + fix nve/sphere on 800 spheres, all in
-//      the same run;
-//   2. eta_sp averaged over a strain window from one start, against the time
-//      step and the implicit-normal threshold (implicit_rate), relative to a
-//      converged reference (the smallest step), with the wall time of each.
+// Accuracy against cost with static friction: the paper's base scene (N_seg
+// 5, r_p 75, nL^3 20, zeta 2, theta_eq 0.1, S_eff 0.05, mu_s 20, 160 fibers =
+// 800 segments, pair fiber/friction scaled 900 20 20 normal implicit, heun):
+// eta_sp averaged over a strain window from one start, against the time step,
+// the implicit-normal threshold (implicit_rate) and heun's predictor
+// (refine/solve), relative to a converged reference (the smallest step),
+// with the wall time of each. The cost of the step itself: bench_step.
 // Needs the Python builder (python3 -m lammps_fiber.build).
 // Usage: bench_friction [quick]
 #include "bench_common.h"
-#include "fix_fiber_inertialess.h"
-#include "force.h"
-#include "pair.h"
+#include "fix.h"
 #include "modify.h"
-#include "timer.h"
 
 #include <cmath>
 #include <cstdio>
@@ -42,32 +35,6 @@ std::string scene(double dt, const std::string &pair, const std::string &coeff, 
       "fix move all fiber/inertialess eta0 1.0" + move_options + "\nfix joint all fiber/joint seff 0.05\n"
       "compute sig all stress/slenderbody\ncompute P all pair fiber/friction\n"
       "thermo_style custom step c_sig[7] c_P[1] f_move[5]\nthermo_modify norm no\n";
-}
-
-struct Cost {
-  double total, pair, joints, friction, rest, neigh, comm;
-  double stick, contacts;
-};
-
-Cost cost_of(const std::string &setup, int steps)
-{
-  Instance F;
-  F.cmds(setup + "run 10\n");
-  const double t0 = now();
-  F.cmds("run " + std::to_string(steps) + "\n");
-  Cost c;
-  c.total = now() - t0;
-  c.pair = F.lmp->timer->get_wall(Timer::PAIR);
-  c.neigh = F.lmp->timer->get_wall(Timer::NEIGH);
-  c.comm = F.lmp->timer->get_wall(Timer::COMM);
-  auto *move = static_cast<FixFiberInertialess *>(F.lmp->modify->fix[F.lmp->modify->find_fix("move")]);
-  const double *t = move->solve_times();
-  c.joints = t[0];
-  c.friction = t[1];
-  c.rest = F.lmp->timer->get_wall(Timer::MODIFY) - t[0] - t[1];
-  c.stick = move->compute_vector(4);
-  c.contacts = F.lmp->force->pair->pvector[0];
-  return c;
 }
 
 // eta_sp averaged over 'strain' strain units from the start, and the wall time
@@ -98,33 +65,9 @@ int main(int argc, char **argv)
     std::fprintf(stderr, "bench_friction: the Python builder failed\n");
     return 1;
   }
-  const int steps = quick ? 200 : 1000;
-  const double dt = 1e-3;
   const std::string implicit = "pair_style fiber/friction normal implicit";
-  const Cost fr = cost_of(scene(dt, implicit, "pair_coeff * * scaled 900 20 20"), steps);
-  const Cost nf = cost_of(scene(dt, "pair_style fiber/friction", "pair_coeff * * scaled 900 20"), steps);
-  const double tg = FiberBench::time_granular_spheres(steps);
 
-  const double per = 1e9 / (800.0 * steps);
-  std::printf("# 1. base scene, 160 fibers x 5 segments, %d steps at dt gdot = %g (heun, two solves per step)\n",
-              steps, dt);
-  std::printf("| part | friction, normal implicit (ns/segment-step) | no friction (ns/segment-step) |\n|---|---|---|\n");
-  auto row = [&](const char *name, double a, double b) { std::printf("| %s | %.0f | %.0f |\n", name, a * per, b * per); };
-  row("total", fr.total, nf.total);
-  row("pair fiber/friction", fr.pair, nf.pair);
-  row("joint chains (fix fiber/joint)", fr.joints, nf.joints);
-  row("friction clusters (gather, solve)", fr.friction, nf.friction);
-  row("rest of fix fiber/inertialess", fr.rest, nf.rest);
-  row("neighbor lists", fr.neigh, nf.neigh);
-  row("communication", fr.comm, nf.comm);
-  std::printf("gran/hooke/history + nve/sphere, 800 spheres: %.0f ns/atom-step\n", tg * per);
-  std::printf("ratios in this run: friction / no friction %.2f, friction / gran %.1f, no friction / gran %.1f\n",
-              fr.total / nf.total, fr.total / tg, nf.total / tg);
-  std::printf("wall time per strain unit: %.1f s with friction, %.1f s without (dt gdot = %g)\n",
-              fr.total / (steps * dt), nf.total / (steps * dt), dt);
-  std::printf("at the end: %g contacts in the cutoff, %g sticking\n\n", fr.contacts, fr.stick);
-
-  // 2. accuracy against cost; the reference solves heun's predictor again
+  // accuracy against cost; the reference solves heun's predictor again
   const double strain = quick ? 0.1 : 1.0;
   const std::string solve = " predictor solve";
   double wref;
@@ -132,7 +75,7 @@ int main(int argc, char **argv)
   // the reference against half its step (is it converged?)
   double whalf;
   const double half = quick ? ref : eta_window(1.25e-4, implicit, strain, whalf, solve);
-  std::printf("# 2. eta_sp averaged over strain 0..%g from one start; reference dt gdot = %g (predictor solve): eta_sp = "
+  std::printf("# eta_sp averaged over strain 0..%g from one start; reference dt gdot = %g (predictor solve): eta_sp = "
               "%.6g (%.1f s); at half that step the average differs by %.2e relative\n", strain, quick ? 5e-4 : 2.5e-4,
               ref, wref, std::fabs(half - ref) / std::fabs(ref));
   std::printf("| normal | implicit_rate | predictor | dt gdot | eta_sp | rel. error | wall s |\n|---|---|---|---|---|---|---|\n");

@@ -103,7 +103,6 @@ void measure(const std::string &setup, int steps, bool fibers, Cost &best)
 {
   Instance L;
   L.cmds(setup + "run " + std::to_string(warmup) + "\n");
-  const bigint builds0 = L.lmp->neighbor->ncalls;
   const double t0 = now();
   L.cmd("run " + std::to_string(steps));
   const double t = now() - t0;
@@ -123,7 +122,9 @@ void measure(const std::string &setup, int steps, bool fibers, Cost &best)
   } else {
     c.rest = L.lmp->timer->get_wall(Timer::MODIFY);
   }
-  c.builds = static_cast<double>(L.lmp->neighbor->ncalls - builds0) / steps;
+  // Neighbor::init at the run's start zeroes the count; the setup's build is
+  // not one of the steps'
+  c.builds = static_cast<double>(L.lmp->neighbor->ncalls - 1) / steps;
   c.ghosts = static_cast<double>(L.lmp->atom->nghost) / std::max(1, L.lmp->atom->nlocal);    // rank 0
   best = c;
 }
@@ -195,8 +196,8 @@ int main(int argc, char **argv)
     MPI_Barrier(MPI_COMM_WORLD);
     g = "/tmp/bench_step_gran" + std::to_string(nseg) + ".data";
     Cost c, cg;
-    const int n = std::max(100, steps * 800 / nseg);
-    for (int r = 0; r < std::min(repeats, 2); r++) {
+    const int n = std::max(quick ? 100 : 400, steps * 800 / nseg);
+    for (int r = 0; r < repeats; r++) {
       measure(fiber_scene(d, "pair_coeff * * scaled 900 20 20"), n, true, c);
       measure(granular_scene(g), n, false, cg);
     }
