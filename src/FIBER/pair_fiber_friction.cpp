@@ -54,7 +54,7 @@ constexpr double DEFAULT_IMPLICIT_RATE_DT = 1.0;
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
     mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), friction_gap(-1.0), scaled(false), gdot(0.0), maxl(0.0), maxb(0.0),
-    have_mobility(false), fcontact(nullptr), nmax_contact(0), recording(false), axis(nullptr), nmax_axis(0)
+    have_mobility(false), fcontact(nullptr), nmax_contact(0), recording(false), axis(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
   for (double &w : normal_virial) w = 0.0;
@@ -316,8 +316,8 @@ double PairFiberFriction::relative_normal_mobility(int i, int j, const Eigen::Ve
 void PairFiberFriction::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
+  prepare_atoms();
   double **x = atom->x, **f = atom->f, **torque = atom->torque;
-  double **quat = AtomVecFiberSeg::quat_of(atom);
   const double *halflen = AtomVecFiberSeg::halflen_of(atom), *radius = atom->radius;
   const int *type = atom->type;
   const tagint *mol = atom->molecule;
@@ -327,17 +327,6 @@ void PairFiberFriction::compute(int eflag, int vflag)
   int **firstneigh = list->firstneigh;
   const double dt = update->dt;
   double ncontact = 0.0, fsum = 0.0;
-  const int nall = nlocal + atom->nghost;
-  if (atom->nmax > nmax_contact) {
-    nmax_contact = atom->nmax;
-    memory->grow(fcontact, nmax_contact, 5, "pair:fcontact");
-    memory->grow(axis, nmax_contact, 3, "pair:axis");
-  }
-  for (int i = 0; i < nall; i++) {
-    for (int k = 0; k < 5; k++) fcontact[i][k] = 0.0;
-    const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
-    axis[i][0] = p[0], axis[i][1] = p[1], axis[i][2] = p[2];
-  }
   double W[6] = {0, 0, 0, 0, 0, 0};
   records.clear();
 
@@ -358,13 +347,8 @@ void PairFiberFriction::compute(int eflag, int vflag)
       const FiberNumerics::SegmentContact c = FiberNumerics::segment_contact(ri, pi, halflen[i], rj, pj, halflen[j]);
       const double h = c.d - radius[i] - radius[j];
       if (h >= hcut[itype][jtype]) continue;
-      double F = Fcoef[itype][jtype], a = acoef[itype][jtype];
-      if (law[itype][jtype] == SCALED) {
-        const double l = 0.5 * (halflen[i] + halflen[j]), b = 0.5 * (radius[i] + radius[j]);
-        F *= MY_PI * mobility.eta0 * l * b * gdot;
-        a /= b;
-      }
-      const double fn = F * std::exp(-a * h);
+      double a;
+      const double fn = normal_force(itype, jtype, 0.5 * (halflen[i] + halflen[j]), 0.5 * (radius[i] + radius[j]), h, a);
       const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
       const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
       const bool both = j < nlocal || newton_pair;
@@ -406,27 +390,8 @@ void PairFiberFriction::compute(int eflag, int vflag)
       const bool implicit_row = normal_implicit && rate_dt > implicit_rate_dt;
       const bool friction_row =
           mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 ? a * h < DEFAULT_AHF : h < friction_gap);
-      if (recording && (friction_row || implicit_row)) {
-        // friction acts at the gap midpoint (MODEL.md 2.6); levers from the
-        // centres of i and of the image j of the neighbor list
-        const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
-        FiberNumerics::ContactRecord R;
-        R.tag_a = atom->tag[i];
-        R.tag_b = atom->tag[j];
-        R.fiber_a = mol[i];
-        R.fiber_b = mol[j];
-        for (int k = 0; k < 3; k++) {
-          R.ra[k] = ra[k];
-          R.rb[k] = rb[k];
-          R.n[k] = c.n[k];
-          R.dx[k] = dx[k];
-        }
-        R.fn = fn;
-        R.mu_s = friction_row ? mu_s[itype][jtype] : 0.0;
-        R.mu_k = friction_row ? mu_k[itype][jtype] : 0.0;
-        R.compliance = implicit_row ? 1.0 / (a * dt * fn) : 0.0;
-        records.push_back(R);
-      }
+      if (recording && (friction_row || implicit_row))
+        record_contact(i, j, c, fn, friction_row, implicit_row ? 1.0 / (a * dt * fn) : 0.0);
       // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, Fi[0], Fi[1], Fi[2], rij[0], rij[1], rij[2]);
     }
@@ -436,6 +401,68 @@ void PairFiberFriction::compute(int eflag, int vflag)
 
   for (int k = 0; k < 6; k++) normal_virial[k] = W[k];
   if (newton_pair) comm->reverse_comm_pair(this);
+}
+
+/* per local and ghost atom: contact force and counts zeroed, the axis p of
+   this force evaluation */
+
+void PairFiberFriction::prepare_atoms()
+{
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int nall = atom->nlocal + atom->nghost;
+  if (atom->nmax > nmax_contact) {
+    nmax_contact = atom->nmax;
+    memory->grow(fcontact, nmax_contact, 5, "pair:fcontact");
+    memory->grow(axis, nmax_contact, 3, "pair:axis");
+  }
+  for (int i = 0; i < nall; i++) {
+    for (int k = 0; k < 5; k++) fcontact[i][k] = 0.0;
+    const Eigen::Vector3d p = FiberNumerics::quat_axis(quat[i]);
+    axis[i][0] = p[0], axis[i][1] = p[1], axis[i][2] = p[2];
+  }
+}
+
+/* F exp(-a h) of a type pair at gap h (MODEL.md 2.6); the scaled law takes
+   the mean half-length l and radius b of the two segments. a: the decay
+   rate used */
+
+double PairFiberFriction::normal_force(int itype, int jtype, double l, double b, double h, double &a) const
+{
+  double F = Fcoef[itype][jtype];
+  a = acoef[itype][jtype];
+  if (law[itype][jtype] == SCALED) {
+    F *= MY_PI * mobility.eta0 * l * b * gdot;
+    a /= b;
+  }
+  return F * std::exp(-a * h);
+}
+
+/* the contact of i and the image j of the neighbor list as rows of the
+   velocity solve: friction acts at the gap midpoint (MODEL.md 2.6), levers
+   from the centres of i and of j; compliance > 0: implicit normal row */
+
+void PairFiberFriction::record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn,
+                                       bool friction_row, double compliance)
+{
+  const Eigen::Map<const Eigen::Vector3d> ri(atom->x[i]), rj(atom->x[j]);
+  const Eigen::Vector3d mid = 0.5 * (c.ci + c.cj), ra = mid - ri, rb = mid - rj, dx = rj - ri;
+  const int itype = atom->type[i], jtype = atom->type[j];
+  FiberNumerics::ContactRecord R;
+  R.tag_a = atom->tag[i];
+  R.tag_b = atom->tag[j];
+  R.fiber_a = atom->molecule[i];
+  R.fiber_b = atom->molecule[j];
+  for (int k = 0; k < 3; k++) {
+    R.ra[k] = ra[k];
+    R.rb[k] = rb[k];
+    R.n[k] = c.n[k];
+    R.dx[k] = dx[k];
+  }
+  R.fn = fn;
+  R.mu_s = friction_row ? mu_s[itype][jtype] : 0.0;
+  R.mu_k = friction_row ? mu_k[itype][jtype] : 0.0;
+  R.compliance = compliance;
+  records.push_back(R);
 }
 
 /* the contact force of ghosts goes to their owners */

@@ -20,6 +20,7 @@ PairStyle(fiber/friction,PairFiberFriction);
 #include "pair.h"
 #include <Eigen/Core>
 #include "fiber_contact_record.h"
+#include "fiber_segment_contact.h"
 #include "fiber_mobility.h"
 
 #include <vector>
@@ -76,10 +77,13 @@ class PairFiberFriction : public Pair {
 
   bool recording;
   std::vector<FiberNumerics::ContactRecord> records;
-  double **axis;    // axis p of every local and ghost atom, this force evaluation
-  int nmax_axis;
+  double **axis;    // axis p of every local and ghost atom, this force evaluation (grown with fcontact)
 
   void allocate();
+  void prepare_atoms();
+  double normal_force(int itype, int jtype, double l, double b, double h, double &a) const;
+  void record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn, bool friction_row,
+                      double compliance);
   double gap_cutoff(int i, int j) const;
   double relative_normal_mobility(int i, int j, const Eigen::Vector3d &pi, const Eigen::Vector3d &pj,
                                   double si, double tj, const Eigen::Vector3d &n);
