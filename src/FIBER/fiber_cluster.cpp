@@ -4,9 +4,10 @@
 #include "fiber_chain.h"
 #include "fiber_hinge.h"
 #include "fiber_segment_velocity.h"
+#include "fiber_sparse_ldlt.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/SparseCholesky>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -38,13 +39,98 @@ using MatMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 
 using VecMap = Eigen::Map<Eigen::VectorXd>;
 }    // namespace
 
-// the Schur complement of a large cluster: triplets of S (lower), and the
-// sparse factorisation of its active rows
+// the Schur complement of a large cluster: S over all candidate rows,
+// assembled once per solve and put in a fill-reducing order (AMD, once per
+// solve: the passes only remove rows, and the order of the rest stays good)
+// as an upper triangle by columns; per pass the active rows of it, in the
+// same order, and their factor
 struct ClusterSolver::SchurWork {
-  std::vector<Eigen::Triplet<double>> t, ta;
-  Sparse SA;
-  Eigen::SimplicialLDLT<Sparse, Eigen::Lower> ldlt;
+  std::vector<Eigen::Triplet<double>> t;
+  Sparse S;                       // lower triangle, rows in their own order
+  std::vector<int> rank;          // position of each row in the fill-reducing order
+  std::vector<int> Pp, Pi;        // upper triangle by position, columns sorted
+  std::vector<double> Px;
+  std::vector<int> bucket_col;    // workspace of set_order
+  std::vector<double> bucket_val;
+  std::vector<int> compact, Ap, Ai;    // active rows: index by position; their upper triangle
+  std::vector<double> Ax;
+  SparseLDLT ldl;
+  std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
+  std::vector<int> row_contact, row_start;           // contact of each row; rows of each contact
+  std::vector<Eigen::Triplet<double>> ct;
+  Sparse contact_pattern;
+  void set_order();
+  void active_times(const double *x, double *out) const;    // S_AA x
 };
+
+void ClusterSolver::SchurWork::set_order()
+{
+  // AMD on the contacts (the rows of a contact have one pattern: a third of
+  // the graph), the rows of each contact together in that order
+  const int nr = static_cast<int>(S.rows()), nc = row_start.empty() ? 0 : static_cast<int>(row_start.size()) - 1;
+  ct.clear();
+  for (int q = 0; q < nr; q++)
+    for (Sparse::InnerIterator it(S, q); it; ++it) ct.emplace_back(row_contact[it.row()], row_contact[q], 1.0);
+  contact_pattern.resize(nc, nc);
+  contact_pattern.setFromTriplets(ct.begin(), ct.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+  Eigen::AMDOrdering<int> amd;
+  amd(contact_pattern, pinv);    // on the pattern of C + C^T; contact pinv(k) is k-th
+  rank.resize(nr);
+  for (int k = 0, pos = 0; k < nc; k++) {
+    const int c = pinv.indices()[k];
+    for (int r = row_start[c]; r < row_start[c + 1]; r++) rank[r] = pos++;
+  }
+  friction_diag.resize(nr);
+  for (int r = 0; r < nr; r++) friction_diag[rank[r]] = friction_row[r];
+  // upper triangle by positions: entry (r, q) goes to column max(rank r,
+  // rank q), row min(..); entries are first bucketed by that row, so that
+  // each column fills in ascending rows
+  const int nz = static_cast<int>(S.nonZeros());
+  std::vector<int> &start = compact, &at = Ap;
+  start.assign(nr + 1, 0);
+  Pp.assign(nr + 1, 0);
+  for (int q = 0; q < nr; q++)
+    for (Sparse::InnerIterator it(S, q); it; ++it) {
+      start[std::min(rank[it.row()], rank[q]) + 1]++;
+      Pp[std::max(rank[it.row()], rank[q]) + 1]++;
+    }
+  for (int k = 0; k < nr; k++) {
+    start[k + 1] += start[k];
+    Pp[k + 1] += Pp[k];
+  }
+  bucket_col.resize(nz);
+  bucket_val.resize(nz);
+  at.assign(start.begin(), start.end() - 1);
+  for (int q = 0; q < nr; q++)
+    for (Sparse::InnerIterator it(S, q); it; ++it) {
+      const int a = rank[it.row()], b = rank[q];
+      const int k = at[std::min(a, b)]++;
+      bucket_col[k] = std::max(a, b);
+      bucket_val[k] = it.value();
+    }
+  Pi.resize(nz);
+  Px.resize(nz);
+  at.assign(Pp.begin(), Pp.end() - 1);
+  for (int i = 0; i < nr; i++)
+    for (int k = start[i]; k < start[i + 1]; k++) {
+      const int p = at[bucket_col[k]]++;
+      Pi[p] = i;
+      Px[p] = bucket_val[k];
+    }
+}
+
+void ClusterSolver::SchurWork::active_times(const double *x, double *out) const
+{
+  const int na = ldl.size();
+  for (int k = 0; k < na; k++) out[k] = 0.0;
+  for (int k = 0; k < na; k++)
+    for (int p = Ap[k]; p < Ap[k + 1]; p++) {
+      const int i = Ai[p];
+      out[i] += Ax[p] * x[k];
+      if (i != k) out[k] += Ax[p] * x[i];
+    }
+}
 
 // the joint rows of one fiber (joints between consecutive bodies), W_K = J_K
 // M J_K^T + C_K and its block-tridiagonal factor
@@ -349,17 +435,40 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
     if (sparse_S) SW.t.emplace_back(r, q, v);
     else S[static_cast<size_t>(r) * nr + q] += v;
   };
-  // direct mobility: rows sharing a body (each pair once)
+  // direct mobility: rows sharing a body (each pair once), found through the
+  // rows of each body (body_rows[body_row_start[s] ..], ascending)
+  const int nb = static_cast<int>(body.size());
+  body_row_start.assign(nb + 1, 0);
+  for (int r = 0; r < nr; r++) {
+    const ClusterContact &C = contacts[rows[r].contact];
+    body_row_start[C.a + 1]++;
+    if (C.b != C.a) body_row_start[C.b + 1]++;
+  }
+  for (int s = 0; s < nb; s++) body_row_start[s + 1] += body_row_start[s];
+  body_rows.resize(body_row_start[nb]);
+  row_seen.assign(nr, -1);
+  {
+    std::vector<int> &fill = row_mark;
+    fill.assign(body_row_start.begin(), body_row_start.end() - 1);
+    for (int r = 0; r < nr; r++) {
+      const ClusterContact &C = contacts[rows[r].contact];
+      body_rows[fill[C.a]++] = r;
+      if (C.b != C.a) body_rows[fill[C.b]++] = r;
+    }
+  }
   for (int r = 0; r < nr; r++) {
     const ClusterContact &Cr = contacts[rows[r].contact];
     const Vec6 ua = row_velocity(r, contacts, false), ub = row_velocity(r, contacts, true);
     field[Cr.a] += ua;
     field[Cr.b] += ub;
-    for (int q = 0; q <= r; q++) {
-      const ClusterContact &Cq = contacts[rows[q].contact];
-      if (Cq.a != Cr.a && Cq.a != Cr.b && Cq.b != Cr.a && Cq.b != Cr.b) continue;
-      add(r, q, row_times(q, contacts, field));
-    }
+    for (const int s : {Cr.a, Cr.b})
+      for (int k = body_row_start[s]; k < body_row_start[s + 1]; k++) {
+        const int q = body_rows[k];
+        if (q > r) break;
+        if (row_seen[q] == r) continue;    // shares both bodies with r: once
+        row_seen[q] = r;
+        add(r, q, row_times(q, contacts, field));
+      }
     field[Cr.a].setZero();
     field[Cr.b].setZero();
     if (rows[r].compliance > 0.0) add(r, r, rows[r].compliance);
@@ -374,6 +483,21 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
         const double v = chains[K]->weighted_dot(&pool[couplings[q1].pool], &pool[couplings[q2].pool]);
         add(r, q, r == q && q1 != q2 ? -2.0 * v : -v);
       }
+  }
+  if (sparse_S) {
+    SW.S.resize(nr, nr);
+    SW.S.setFromTriplets(SW.t.begin(), SW.t.end());
+    const int nc = static_cast<int>(contacts.size());
+    SW.friction_row.resize(nr);
+    SW.row_contact.resize(nr);
+    SW.row_start.assign(nc + 1, 0);
+    for (int r = 0; r < nr; r++) {    // rows are in the order of their contacts (set_rows)
+      SW.friction_row[r] = !rows[r].normal;
+      SW.row_contact[r] = rows[r].contact;
+      SW.row_start[rows[r].contact + 1]++;
+    }
+    for (int c = 0; c < nc; c++) SW.row_start[c + 1] += SW.row_start[c];
+    SW.set_order();
   }
 }
 
@@ -435,28 +559,46 @@ bool ClusterSolver::solve_active(int na)
     }
     return true;
   }
+  // the active rows in the order of S: upper triangle by columns, friction
+  // rows regularised on the diagonal (the last entry of each column)
   auto &SW = *schur;
-  SW.ta.clear();
-  for (const auto &t : SW.t)
-    if (active_index[t.row()] >= 0 && active_index[t.col()] >= 0)
-      SW.ta.emplace_back(active_index[t.row()], active_index[t.col()], t.value());
-  for (int i = 0; i < nr; i++)
-    if (active_index[i] >= 0 && !rows[i].normal) {
-      double diag = 0.0;
-      for (const auto &t : SW.t)
-        if (t.row() == i && t.col() == i) diag += t.value();
-      reg_active[active_index[i]] = REGULARISE * diag;
+  SW.compact.assign(nr, -1);
+  for (int r = 0; r < nr; r++)
+    if (active_index[r] >= 0) SW.compact[SW.rank[r]] = 0;
+  for (int k = 0, a = 0; k < nr; k++)
+    if (SW.compact[k] >= 0) SW.compact[k] = a++;
+  for (int r = 0; r < nr; r++)
+    if (active_index[r] >= 0) {
+      active_index[r] = SW.compact[SW.rank[r]];
+      b_active[active_index[r]] = b_contact[r];
     }
-  for (int a = 0; a < na; a++)
-    if (reg_active[a] != 0.0) SW.ta.emplace_back(a, a, reg_active[a]);
-  SW.SA.resize(na, na);
-  SW.SA.setFromTriplets(SW.ta.begin(), SW.ta.end());
-  SW.ldlt.compute(SW.SA);
-  if (SW.ldlt.info() != Eigen::Success) return false;
-  x = SW.ldlt.solve(b);
-  for (int it = 0; it < 2; it++) {
-    res = b - SW.SA.selfadjointView<Eigen::Lower>() * x + reg.cwiseProduct(x);
-    x += SW.ldlt.solve(res);
+  SW.Ap.resize(na + 1);
+  SW.Ai.clear();
+  SW.Ax.clear();
+  SW.Ap[0] = 0;
+  for (int k = 0; k < nr; k++) {
+    const int ak = SW.compact[k];
+    if (ak < 0) continue;
+    for (int p = SW.Pp[k]; p < SW.Pp[k + 1]; p++) {
+      const int ai = SW.compact[SW.Pi[p]];
+      if (ai < 0) continue;
+      SW.Ai.push_back(ai);
+      SW.Ax.push_back(SW.Px[p]);
+      if (ai == ak && SW.friction_diag[k]) {
+        reg_active[ak] = REGULARISE * SW.Px[p];
+        SW.Ax.back() += reg_active[ak];
+      }
+    }
+    SW.Ap[ak + 1] = static_cast<int>(SW.Ai.size());
+  }
+  if (!SW.ldl.factor(na, SW.Ap.data(), SW.Ai.data(), SW.Ax.data())) return false;
+  x = b;
+  SW.ldl.solve(x.data());
+  for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
+    SW.active_times(x.data(), res.data());
+    res = b - res + reg.cwiseProduct(x);
+    SW.ldl.solve(res.data());
+    x += res;
   }
   return true;
 }

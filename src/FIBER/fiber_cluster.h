@@ -87,7 +87,8 @@ struct ClusterResult {
 // built once for all candidate rows (one forward sweep per contact row and
 // fiber, from the first joint the row touches); each active-set pass
 // factorises only the active rows of S (dense up to schur_dense_max rows,
-// else sparse LDL^T), and the joints follow from two solves per fiber.
+// else sparse LDL^T, fiber_sparse_ldlt.h, in one fill-reducing order of the
+// contacts per solve: AMD), and the joints follow from two solves per fiber.
 // A contact row is a direction d with the levers r of its two bodies: it
 // asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
 // the body velocities u = M (d, r x d) it causes. Friction rows carry a
@@ -104,7 +105,7 @@ class ClusterSolver {
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out, const ContactState *start = nullptr);
-  static constexpr int SCHUR_DENSE_MAX = 400;    // default of schur_dense_max
+  static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
 
@@ -152,6 +153,7 @@ class ClusterSolver {
   std::vector<Chain *> chains;
   int nchains = 0;
   std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;
+  std::vector<int> body_row_start, body_rows, row_seen, row_mark;    // contact rows of each body
   std::vector<Row> rows;
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;
