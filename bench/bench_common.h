@@ -19,10 +19,10 @@ namespace FiberBench {
 
 struct Instance {
   LAMMPS_NS::LAMMPS *lmp;
-  Instance()
+  explicit Instance(MPI_Comm comm = MPI_COMM_WORLD)
   {
     const char *args[] = {"bench", "-log", "none", "-screen", "none", "-nocite"};
-    lmp = new LAMMPS_NS::LAMMPS(6, const_cast<char **>(args), MPI_COMM_WORLD);
+    lmp = new LAMMPS_NS::LAMMPS(6, const_cast<char **>(args), comm);
     LAMMPS_NS::fiber_register_styles(lmp);
   }
   ~Instance() { delete lmp; }

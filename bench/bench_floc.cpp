@@ -1,20 +1,24 @@
 // SPDX-License-Identifier: GPL-2.0-only
-// Cost of frictional flocs: helices (N_seg 5, r_p 75, theta_eq 0.8, phi_eq
-// 0.7, nL^3 20, zeta 2 = 160 fibers, S_eff 0.05, mu_s 20; pair
-// fiber/friction scaled 900 20 20, normal implicit; heun, implicit hinges,
-// dt gdot = 0.004) flocculate within ~10 strain units.
-//   1. the floc's growth: per block of 250 steps from the start, the mean
-//      size of the largest cluster, sticking contacts, active-set passes per
-//      solve, and the wall time per step of the clusters (gather, solve,
-//      scatter) and of the whole step: the cost against the cluster size;
-//   2. the floc after strain 10: 1000 steps, the same figures.
-// Run under mpirun for the cost on several ranks (the ranks are printed).
+// Cost of frictional flocs, and of friction clusters on several ranks.
+//   1. helices (N_seg 5, r_p 75, theta_eq 0.8, phi_eq 0.7, nL^3 20, zeta 2 =
+//      160 fibers, S_eff 0.05, mu_s 20; pair fiber/friction scaled 900 20 20,
+//      normal implicit; heun, implicit hinges, dt gdot = 0.004) flocculate
+//      within ~10 strain units: per block of 250 steps from the start, the
+//      mean size of the largest cluster, sticking contacts, active-set
+//      passes per solve, and the wall time per step of the clusters (gather,
+//      solve, scatter) and of the whole step: the cost against the cluster
+//      size; then the floc after strain 10 (1000 steps);
+//   2. with more than one rank (mpirun -np N): the floc after strain 10 and
+//      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
+//      on rank 0 alone and on all N ranks, in this run: the speed-up of the
+//      step and of its parts.
 // Needs the Python builder (python3 -m lammps_fiber.build).
-// Usage: bench_floc [quick]
+// Usage: [mpirun -np N] bench_floc [quick]
 #include "bench_common.h"
 #include "fix.h"
 #include "fix_fiber_inertialess.h"
 #include "modify.h"
+#include "timer.h"
 #include "update.h"
 
 #include <cstdio>
@@ -29,12 +33,12 @@ using FiberBench::now;
 namespace {
 const double DT = 0.004;
 
-std::string helix_data()
+std::string build(const std::string &name, int zeta, double theta, double phi)
 {
-  const std::string path = "/tmp/bench_floc_helix.data";
+  const std::string path = "/tmp/bench_floc_" + name + ".data";
   const std::string cmd = std::string("PYTHONPATH=") + FIBER_PYTHON_DIR +
-      " /usr/bin/python3 -m lammps_fiber.build fibers --nseg 5 --rp 75 --nl3 20 --zeta 2 --theta 0.8 --phi 0.7 "
-      "--seed 1 -o " + path + " > /dev/null";
+      " /usr/bin/python3 -m lammps_fiber.build fibers --nseg 5 --rp 75 --nl3 20 --zeta " + std::to_string(zeta) +
+      " --theta " + std::to_string(theta) + " --phi " + std::to_string(phi) + " --seed 1 -o " + path + " > /dev/null";
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "bench_floc: the Python builder failed\n");
     std::exit(1);
@@ -53,18 +57,34 @@ std::string scene(const std::string &data)
 }
 
 struct Block {
-  double strain, largest, sticking, passes, clusters, cluster_ms, step_ms;
+  double strain = 0, largest = 0, sticking = 0, passes = 0, clusters = 0;
+  double step = 0, chains = 0, cluster = 0, pair = 0, neigh = 0, comm = 0;    // seconds per step
+  void add(const Block &b, double w)
+  {
+    strain = b.strain;
+    largest += w * b.largest, sticking += w * b.sticking, passes += w * b.passes, clusters += w * b.clusters;
+    step += w * b.step, chains += w * b.chains, cluster += w * b.cluster, pair += w * b.pair, neigh += w * b.neigh;
+    comm += w * b.comm;
+  }
 };
 
+double max_over_ranks(double v, MPI_Comm comm)
+{
+  double m;
+  MPI_Allreduce(&v, &m, 1, MPI_DOUBLE, MPI_MAX, comm);
+  return m;
+}
+
 // 'steps' steps; the solve's figures averaged over every step (fix ave/time)
-Block run_block(Instance &L, int steps)
+Block run_block(Instance &L, int steps, MPI_Comm comm)
 {
   L.cmd("fix stats all ave/time 1 " + std::to_string(steps) + " " + std::to_string(steps) +
         " f_move[10] f_move[5] f_move[7] f_move[9]");
   auto *move = static_cast<FixFiberInertialess *>(L.lmp->modify->fix[L.lmp->modify->find_fix("move")]);
+  MPI_Barrier(comm);
   const double t0 = now();
   L.cmd("run " + std::to_string(steps) + " post no");
-  const double t = now() - t0;
+  const double t = max_over_ranks(now() - t0, comm);
   Fix *stats = L.lmp->modify->fix[L.lmp->modify->find_fix("stats")];
   Block b;
   b.strain = L.lmp->update->ntimestep * DT;
@@ -72,18 +92,55 @@ Block run_block(Instance &L, int steps)
   b.sticking = stats->compute_vector(1);
   b.passes = stats->compute_vector(2);
   b.clusters = stats->compute_vector(3);
-  double w = move->solve_times()[1], wmax = 0.0;
-  MPI_Allreduce(&w, &wmax, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  b.cluster_ms = 1e3 * wmax / steps;
-  b.step_ms = 1e3 * t / steps;
+  b.step = t / steps;
+  b.chains = max_over_ranks(move->solve_times()[0], comm) / steps;
+  b.cluster = max_over_ranks(move->solve_times()[1], comm) / steps;
+  b.pair = max_over_ranks(L.lmp->timer->get_wall(Timer::PAIR), comm) / steps;
+  b.neigh = max_over_ranks(L.lmp->timer->get_wall(Timer::NEIGH), comm) / steps;
+  b.comm = max_over_ranks(L.lmp->timer->get_wall(Timer::COMM), comm) / steps;
   L.cmd("unfix stats");
   return b;
 }
 
+// the mean of blocks (fix ave/time outputs on multiples of its Nfreq)
+Block run_blocks(Instance &L, int steps, int block, MPI_Comm comm)
+{
+  Block b;
+  for (int s = 0; s < steps; s += block) b.add(run_block(L, block, comm), static_cast<double>(block) / steps);
+  return b;
+}
+
+const char *HEAD = "| strain (block end) | largest cluster (segments) | sticking contacts | passes per solve | clusters | "
+                   "clusters ms/step | step ms/step |\n|---|---|---|---|---|---|---|\n";
 void print(const Block &b)
 {
   std::printf("| %.1f | %.0f | %.0f | %.2f | %.1f | %.2f | %.2f |\n", b.strain, b.largest, b.sticking, b.passes,
-              b.clusters, b.cluster_ms, b.step_ms);
+              b.clusters, 1e3 * b.cluster, 1e3 * b.step);
+}
+
+// part 2: a scene after 'warm' steps, 'steps' more, on the ranks of comm
+Block ranks_run(const std::string &data, int warm, int steps, int block, MPI_Comm comm)
+{
+  Instance L(comm);
+  L.cmds(scene(data));
+  L.cmd("run " + std::to_string(warm) + " post no");
+  return run_blocks(L, steps, block, comm);
+}
+
+void print_ranks(const char *name, const Block &one, const Block &all, int nprocs)
+{
+  auto row = [](const char *who, const Block &b) {
+    std::printf("| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.0f | %.2f |\n", who, 1e3 * b.step, 1e3 * b.chains,
+                1e3 * b.cluster, 1e3 * b.pair, 1e3 * b.neigh, 1e3 * b.comm, b.largest, b.passes);
+  };
+  std::printf("%s\n| ranks | step ms | fiber solves ms | gather, clusters, scatter ms | pair ms | neighbor lists ms | comm ms "
+              "| largest cluster | passes |\n|---|---|---|---|---|---|---|---|---|\n", name);
+  row("1", one);
+  char who[16];
+  std::snprintf(who, sizeof(who), "%d", nprocs);
+  row(who, all);
+  std::printf("speed-up on %d ranks: step %.2fx, clusters %.2fx\n\n", nprocs, one.step / all.step,
+              one.cluster / all.cluster);
 }
 }    // namespace
 
@@ -95,33 +152,41 @@ int main(int argc, char **argv)
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
   const int block = quick ? 50 : 250, growth = quick ? 100 : 2500, floc = quick ? 100 : 1000;
-  if (me == 0) helix_data();
-  MPI_Barrier(MPI_COMM_WORLD);
-  {
-    Instance L;
-    L.cmds(scene("/tmp/bench_floc_helix.data"));
-    const char *head = "| strain (block end) | largest cluster (segments) | sticking contacts | passes per solve | "
-                       "clusters | clusters ms/step | step ms/step |\n|---|---|---|---|---|---|---|\n";
-    if (me == 0)
-      std::printf("# 1. helix floc forming (160 fibers x 5 segments, dt gdot %g, %d rank(s)): means over blocks of "
-                  "%d steps\n%s", DT, nprocs, block, head);
-    for (int s = 0; s < growth; s += block) {
-      const Block b = run_block(L, block);
-      if (me == 0) print(b);
-    }
-    Block b = {0, 0, 0, 0, 0, 0, 0};
-    for (int s = 0; s < floc; s += block) {    // the mean of blocks (fix ave/time outputs on multiples of its Nfreq)
-      const Block k = run_block(L, block);
-      const double w = static_cast<double>(block) / floc;
-      b = {k.strain, b.largest + w * k.largest, b.sticking + w * k.sticking, b.passes + w * k.passes,
-           b.clusters + w * k.clusters, b.cluster_ms + w * k.cluster_ms, b.step_ms + w * k.step_ms};
-    }
-    if (me == 0) {
-      std::printf("\n# 2. the floc after strain %.0f: %d steps\n%s", growth * DT, floc, head);
-      print(b);
-      std::printf("strain 1500 at this cost: %.1f min\n", 1500.0 / DT * b.step_ms * 1e-3 / 60.0);
-    }
+  if (me == 0) {
+    build("helix", 2, 0.8, 0.7);
+    if (nprocs > 1) build("base4", 4, 0.1, 0.0);
   }
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::string helix = "/tmp/bench_floc_helix.data", base4 = "/tmp/bench_floc_base4.data";
+
+  // 1. on rank 0 alone
+  MPI_Comm self;
+  MPI_Comm_split(MPI_COMM_WORLD, me == 0 ? 0 : MPI_UNDEFINED, 0, &self);
+  if (me == 0) {
+    Instance L(self);
+    L.cmds(scene(helix));
+    std::printf("# 1. helix floc forming (160 fibers x 5 segments, dt gdot %g, 1 rank): means over blocks of %d "
+                "steps\n%s", DT, block, HEAD);
+    for (int s = 0; s < growth; s += block) print(run_block(L, block, self));
+    const Block b = run_blocks(L, floc, block, self);
+    std::printf("\n# the floc after strain %.0f: %d steps\n%s", growth * DT, floc, HEAD);
+    print(b);
+    std::printf("strain 1500 at this cost: %.1f min\n\n", 1500.0 / DT * b.step / 60.0);
+  }
+
+  // 2. rank 0 alone against all ranks
+  if (nprocs > 1) {
+    if (me == 0) std::printf("# 2. rank 0 alone against %d ranks, this run\n", nprocs);
+    Block one, all;
+    if (me == 0) one = ranks_run(helix, growth, floc, block, self);
+    all = ranks_run(helix, growth, floc, block, MPI_COMM_WORLD);
+    if (me == 0) print_ranks("helix floc after strain 10 (800 segments)", one, all, nprocs);
+    const int warm4 = quick ? 50 : 500, steps4 = quick ? 50 : 500;
+    if (me == 0) one = ranks_run(base4, warm4, steps4, quick ? 50 : 250, self);
+    all = ranks_run(base4, warm4, steps4, quick ? 50 : 250, MPI_COMM_WORLD);
+    if (me == 0) print_ranks("base scene zeta 4, mu_s 20 (6400 segments)", one, all, nprocs);
+  }
+  if (self != MPI_COMM_NULL) MPI_Comm_free(&self);
   MPI_Finalize();
   return 0;
 }

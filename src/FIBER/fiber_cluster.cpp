@@ -671,24 +671,6 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
   for (int s = 0; s < nb; s++) g[s] += gen[s];
   mobility_times(gen, V);
   for (int s = 0; s < nb; s++) V[s] += Vk[s];
-  // residual of the solved rows
-  double res = 0.0;
-  for (int K = 0; K < nchains; K++) {
-    const Chain &c = *chains[K];
-    work.resize(c.n);
-    chain_rows(K, V, work.data());
-    for (int k = 0; k + 1 < c.nbody; k++) {
-      double *w = &work[c.B * k];
-      const double *l = &lamJ[c.off + c.B * k];
-      if (c.B == 6) Eigen::Map<Eigen::Vector3d>(w + 3) += c.C[k] * Eigen::Map<const Eigen::Vector3d>(l + 3);
-    }
-    for (int i = 0; i < c.n; i++) res = std::max(res, std::fabs(work[i] - rhsJ[c.off + i]));
-  }
-  for (int r = 0; r < nr; r++)
-    if (rows[r].active)
-      res = std::max(res, std::fabs(row_times(r, contacts, V) + rows[r].compliance * lambda_contact[r] - rows[r].rhs));
-  out.residual = res;
-
   changed = false;
   for (int c = 0; c < nc; c++)
     if (contact_normal[c] >= 0 && pressed[c]) {
@@ -716,6 +698,29 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
   return true;
 }
 
+/* largest violation of the solved rows (joints, hinges, active contact
+   rows) by the final velocities: a diagnostic, once per solve */
+
+double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
+{
+  double res = 0.0;
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    work.resize(c.n);
+    chain_rows(K, V, work.data());
+    for (int k = 0; k + 1 < c.nbody; k++) {
+      double *w = &work[c.B * k];
+      const double *l = &lamJ[c.off + c.B * k];
+      if (c.B == 6) Eigen::Map<Eigen::Vector3d>(w + 3) += c.C[k] * Eigen::Map<const Eigen::Vector3d>(l + 3);
+    }
+    for (int i = 0; i < c.n; i++) res = std::max(res, std::fabs(work[i] - rhsJ[c.off + i]));
+  }
+  for (int r = 0; r < static_cast<int>(rows.size()); r++)
+    if (rows[r].active)
+      res = std::max(res, std::fabs(row_times(r, contacts, V) + rows[r].compliance * lambda_contact[r] - rows[r].rhs));
+  return res;
+}
+
 /* ----------------------------------------------------------------------
    7. constraint forces on the bodies (J^T lambda plus the known forces) and
    the state of every contact
@@ -723,6 +728,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
 
 void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
 {
+  if (out.ok) out.residual = residual(contacts);
   const int nb = static_cast<int>(body.size()), nc = static_cast<int>(contacts.size());
   out.Fc.resize(nb);
   out.Tc.resize(nb);

@@ -18,6 +18,7 @@
 #include "pair_fiber_friction.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -40,7 +41,7 @@ Eigen::Vector3d vec(const double *v)
 
 FiberSolveExchange::FiberSolveExchange(LAMMPS *lmp, Fix *fix) :
     Pointers(lmp), result(nullptr), friction(nullptr), owner(fix), joint(nullptr), pair(nullptr), nmax(0),
-    forward_projection(false), ghost_dx(nullptr)
+    forward_projection(false), have_clusters(false), ghost_dx(nullptr)
 {
   for (double &v : virial) v = 0.0;
   wall[0] = wall[1] = 0.0;
@@ -91,6 +92,34 @@ template <class T> void FiberSolveExchange::allgather(const std::vector<T> &in, 
   MPI_Allgatherv(in.data(), n, MPI_BYTE, out.data(), counts.data(), displs.data(), MPI_BYTE, world);
 }
 
+/* items in[..] sorted by destination rank, count[p] of them for rank p;
+   out: what the ranks sent here, by source rank; got[p] items from p */
+
+template <class T>
+void FiberSolveExchange::alltoallv(const std::vector<T> &in, const std::vector<int> &count, std::vector<T> &out,
+                                   std::vector<int> &got)
+{
+  const int nprocs = comm->nprocs;
+  got.resize(nprocs);
+  MPI_Alltoall(count.data(), 1, MPI_INT, got.data(), 1, MPI_INT, world);
+  scount.resize(nprocs);
+  sdispl.resize(nprocs);
+  rcount.resize(nprocs);
+  rdispl.resize(nprocs);
+  int st = 0, rt = 0;
+  for (int p = 0; p < nprocs; p++) {
+    scount[p] = count[p] * static_cast<int>(sizeof(T));
+    rcount[p] = got[p] * static_cast<int>(sizeof(T));
+    sdispl[p] = st;
+    rdispl[p] = rt;
+    st += scount[p];
+    rt += rcount[p];
+  }
+  out.resize(rt / sizeof(T));
+  MPI_Alltoallv(in.data(), scount.data(), sdispl.data(), MPI_BYTE, out.data(), rcount.data(), rdispl.data(), MPI_BYTE,
+                world);
+}
+
 int FiberSolveExchange::find(int s)
 {
   while (parent[s] != s) s = parent[s] = parent[parent[s]];
@@ -98,30 +127,22 @@ int FiberSolveExchange::find(int s)
 }
 
 /* ----------------------------------------------------------------------
-   2. contact records of all ranks in one order; clustered fibers
+   2. the contact graph: the fiber pairs of every rank's records (two IDs per
+   contact: all the global communication a solve needs besides a few counts);
+   fibers linked by it form clusters, named by their smallest fiber ID
 ------------------------------------------------------------------------- */
 
-bool FiberSolveExchange::gather_records()
+bool FiberSolveExchange::find_clusters()
 {
   for (const std::int64_t m : slot_fiber) fiber_slot[m] = -1;
   slot_fiber.clear();
   parent.clear();
   std::fill(clustered.begin(), clustered.end(), 0);
-  records.clear();
-  order.clear();
   if (!pair || !pair->records_contacts()) return false;
-  allgather(pair->contact_records(), records);
-  const int nrec = static_cast<int>(records.size());
-  order.resize(nrec);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [this](int u, int v) {
-    const ContactRecord &a = records[u], &b = records[v];
-    if (a.tag_a != b.tag_a) return a.tag_a < b.tag_a;
-    if (a.tag_b != b.tag_b) return a.tag_b < b.tag_b;
-    for (int k = 0; k < 3; k++)
-      if (a.dx[k] != b.dx[k]) return a.dx[k] < b.dx[k];
-    return false;
-  });
+  const std::vector<ContactRecord> &own = pair->contact_records();
+  local_edges.resize(own.size());
+  for (size_t r = 0; r < own.size(); r++) local_edges[r] = {own[r].fiber_a, own[r].fiber_b};
+  allgather(local_edges, edges);
   auto slot = [this](std::int64_t m) {
     if (m <= 0)
       error->all(FLERR, "Pair fiber/friction: friction and implicit normal rows need a fiber ID (molecule) > 0 on "
@@ -138,12 +159,20 @@ bool FiberSolveExchange::gather_records()
     }
     return fiber_slot[m];
   };
-  for (const int r : order) {
-    const int a = find(slot(records[r].fiber_a)), b = find(slot(records[r].fiber_b));
+  for (const Edge &e : edges) {
+    const int a = find(slot(e.fa)), b = find(slot(e.fb));
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   }
-  return nrec > 0;
+  // the name of each cluster: its smallest fiber ID, at the root's slot
+  slot_key.assign(slot_fiber.size(), 0);
+  for (int s = 0; s < static_cast<int>(slot_fiber.size()); s++) {
+    const int r = find(s);
+    if (slot_key[r] == 0 || slot_fiber[s] < slot_key[r]) slot_key[r] = slot_fiber[s];
+  }
+  return !edges.empty();
 }
+
+/* ---------------------------------------------------------------------- */
 
 /* ---------------------------------------------------------------------- */
 
@@ -196,6 +225,7 @@ FiberSolveExchange::Segment FiberSolveExchange::segment_of(const ChainLink &K, i
 double FiberSolveExchange::add_local_chains(VelocitySolve &solve, bool project)
 {
   mine.clear();
+  mine_atom.clear();
   if (!joint) return 0.0;
   const FiberNumerics::FiberChainList &L = joint->chains();
   double **x = a.x, **rest = a.rest;
@@ -234,17 +264,33 @@ double FiberSolveExchange::add_local_chains(VelocitySolve &solve, bool project)
     for (int s = 0; s < n; s++) {
       const int i = L.atom[e0 + s];
       mine.push_back(segment_of(lk[s], i, L.fiber[c], L.head[c], s, n, rest[i], L.kb[e0 + s], L.kt[e0 + s]));
+      mine_atom.push_back(i);
     }
   }
   return std::sqrt(gap2);
 }
 
 /* ----------------------------------------------------------------------
-   3b. clustered fibers of all ranks, and the unjointed segments of
-   clustered fibers, in the order of their first tags
+   3b. each cluster is solved by one rank, the one that sends the fiber with
+   the cluster's name (smallest fiber ID): this rank's clustered fibers (and
+   its unjointed segments of clustered fibers) and its contact records go
+   there; the solver adds its clusters' fibers in the order of their first
+   tags and their contacts in the order of (tag, tag, image), so that the
+   result does not depend on the number of ranks
 ------------------------------------------------------------------------- */
 
-void FiberSolveExchange::gather_clustered(VelocitySolve &solve)
+int FiberSolveExchange::solver_of(std::int64_t fiber)
+{
+  const std::int64_t key = slot_key[find(fiber_slot[fiber])];
+  const auto it = std::lower_bound(solver.begin(), solver.end(), Solver{key, -1},
+                                   [](const Solver &u, const Solver &v) { return u.key < v.key; });
+  if (it == solver.end() || it->key != key)
+    error->one(FLERR, fmt::format("Fix fiber/inertialess: no rank solves the friction cluster of fiber {} (a "
+                                  "fiber of a friction contact is not in fix fiber/joint's group?)", fiber));
+  return it->rank;
+}
+
+void FiberSolveExchange::send_clusters(VelocitySolve &solve)
 {
   const tagint *prev = a.prev, *next = a.next;
   double **x = a.x;
@@ -254,13 +300,36 @@ void FiberSolveExchange::gather_clustered(VelocitySolve &solve)
     fill_link(solve, K, i, vec(x[i]));
     const double none[4] = {0.0, 0.0, 0.0, 0.0};
     mine.push_back(segment_of(K, i, atom->molecule[i], atom->tag[i], 0, 1, none, 0.0, 0.0));
+    mine_atom.push_back(i);
   }
-  allgather(mine, gathered);
+  // the solver of each cluster
+  named.clear();
+  for (const Segment &g : mine)
+    if (g.position == 0 && slot_key[find(fiber_slot[g.fiber])] == g.fiber) named.push_back({g.fiber, comm->me});
+  allgather(named, solver);
+  std::sort(solver.begin(), solver.end(), [](const Solver &u, const Solver &v) { return u.key < v.key; });
+  // segments and records by destination
+  seg_dest.resize(mine.size());
+  for (size_t k = 0; k < mine.size(); k++) seg_dest[k] = solver_of(mine[k].fiber);
+  by_destination(seg_dest, seg_send_index, seg_send_counts);
+  seg_send.resize(mine.size());
+  for (size_t j = 0; j < mine.size(); j++) seg_send[j] = mine[seg_send_index[j]];
+  alltoallv(seg_send, seg_send_counts, gathered, seg_recv_counts);
+  const std::vector<ContactRecord> &own = pair->contact_records();
+  rec_dest.resize(own.size());
+  for (size_t r = 0; r < own.size(); r++) rec_dest[r] = solver_of(own[r].fiber_a);
+  by_destination(rec_dest, rec_send_index, rec_send_counts);
+  rec_send.resize(own.size());
+  for (size_t j = 0; j < own.size(); j++) rec_send[j] = own[rec_send_index[j]];
+  alltoallv(rec_send, rec_send_counts, records, rec_recv_counts);
+
+  // the fibers this rank solves
   block_order.clear();
   for (int k = 0; k < static_cast<int>(gathered.size()); k++)
     if (gathered[k].position == 0) block_order.push_back(k);
   std::sort(block_order.begin(), block_order.end(), [this](int u, int v) { return gathered[u].head < gathered[v].head; });
   cluster_body.clear();
+  gathered_body.resize(gathered.size());
   for (const int k0 : block_order) {
     const int n = gathered[k0].length;
     const int b0 = solve.add_chain(n, -1);
@@ -277,9 +346,37 @@ void FiberSolveExchange::gather_clustered(VelocitySolve &solve)
       L.T = vec(g.T);
       if (s + 1 < n) solve.joint(b0 + s) = {FiberNumerics::to_eigen(gathered[k0 + s + 1].rest), g.kb, g.kt};
       cluster_body.emplace_back(g.tag, b0 + s);
+      gathered_body[k0 + s] = b0 + s;
     }
   }
   std::sort(cluster_body.begin(), cluster_body.end());
+  // its contacts
+  const int nrec = static_cast<int>(records.size());
+  order.resize(nrec);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [this](int u, int v) {
+    const ContactRecord &p = records[u], &q = records[v];
+    if (p.tag_a != q.tag_a) return p.tag_a < q.tag_a;
+    if (p.tag_b != q.tag_b) return p.tag_b < q.tag_b;
+    for (int k = 0; k < 3; k++)
+      if (p.dx[k] != q.dx[k]) return p.dx[k] < q.dx[k];
+    return false;
+  });
+}
+
+/* the permutation that sorts items by destination rank (stable), and the
+   count per rank */
+
+void FiberSolveExchange::by_destination(const std::vector<int> &dest, std::vector<int> &index, std::vector<int> &count)
+{
+  const int nprocs = comm->nprocs;
+  count.assign(nprocs, 0);
+  for (const int d : dest) count[d]++;
+  std::vector<int> &at = displs;
+  at.assign(nprocs, 0);
+  for (int p = 1; p < nprocs; p++) at[p] = at[p - 1] + count[p - 1];
+  index.resize(dest.size());
+  for (size_t k = 0; k < dest.size(); k++) index[at[dest[k]]++] = static_cast<int>(k);
 }
 
 /* contacts with their Lees-Edwards image velocities Gamma S */
@@ -313,8 +410,9 @@ void FiberSolveExchange::add_contacts(VelocitySolve &solve, const FiberNumerics:
 }
 
 /* ----------------------------------------------------------------------
-   5. results to the owners: chains of this rank through their copies,
-   clusters (solved on every rank) straight to the owned segments
+   5. results to the owners: the chains of this rank and, back from the
+   solvers of the clusters, its clustered fibers, through their copies; the
+   contact forces of the solve back to the rank of each record
 ------------------------------------------------------------------------- */
 
 void FiberSolveExchange::scatter(const VelocitySolve &solve)
@@ -335,42 +433,57 @@ void FiberSolveExchange::scatter(const VelocitySolve &solve)
       }
     }
   }
-  for (const auto &tb : cluster_body) {
-    const int m = atom->map(tb.first);
-    if (m < 0 || m >= nlocal) continue;
-    const Eigen::Vector3d &F = solve.force(tb.second), &T = solve.torque(tb.second);
-    for (int k = 0; k < 3; k++) {
-      result[m][k] = F[k];
-      result[m][3 + k] = T[k];
-    }
-  }
-  // contact forces of the solve: friction and the change of implicit normal
-  // forces, for the contact stress (MODEL.md 5.4 c) and per atom
+  const int nzero = comm->nprocs > 1 ? nlocal + atom->nghost : nlocal;
+  for (int i = 0; i < nzero; i++) friction[i][0] = friction[i][1] = friction[i][2] = friction[i][3] = 0.0;
   for (double &v : virial) v = 0.0;
-  for (int i = 0; i < nlocal; i++) friction[i][0] = friction[i][1] = friction[i][2] = friction[i][3] = 0.0;
-  const bool rank0 = comm->me == 0;
-  for (int q = 0; q < solve.contact_count(); q++) {
-    const ContactRecord &R = records[order[q]];
-    const FiberNumerics::ContactState &st = solve.contact(q);
-    const Eigen::Vector3d fb = st.f + st.dfn * vec(R.n), d = vec(R.dx);
-    // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised
-    if (rank0) {
+  if (have_clusters) {    // the same on every rank
+    // constraint forces of the solved clusters' bodies, in the order received
+    body_back.resize(gathered.size());
+    for (size_t g = 0; g < gathered.size(); g++) {
+      const Eigen::Vector3d &F = solve.force(gathered_body[g]), &T = solve.torque(gathered_body[g]);
+      for (int k = 0; k < 3; k++) {
+        body_back[g].v[k] = F[k];
+        body_back[g].v[3 + k] = T[k];
+      }
+    }
+    // contact forces of the solve (friction, change of the implicit normal
+    // force) on b, and whether it sticks, in the order received
+    contact_back.resize(records.size());
+    for (size_t q = 0; q < order.size(); q++) {
+      const ContactRecord &R = records[order[q]];
+      const FiberNumerics::ContactState &st = solve.contact(static_cast<int>(q));
+      const Eigen::Vector3d fb = st.f + st.dfn * vec(R.n);
+      Back &B = contact_back[order[q]];
+      for (int k = 0; k < 3; k++) B.v[k] = fb[k];
+      B.v[3] = st.stick && R.mu_s > 0.0 ? 1.0 : 0.0;
+    }
+    alltoallv(body_back, seg_recv_counts, body_ret, seg_send_counts);
+    alltoallv(contact_back, rec_recv_counts, contact_ret, rec_send_counts);
+    for (size_t j = 0; j < body_ret.size(); j++) {
+      double *r = result[mine_atom[seg_send_index[j]]];
+      for (int k = 0; k < 6; k++) r[k] += body_ret[j].v[k];
+    }
+    // this rank's records: contact stress (MODEL.md 5.4 c) and per atom
+    const std::vector<ContactRecord> &own = pair->contact_records();
+    for (size_t j = 0; j < contact_ret.size(); j++) {
+      const ContactRecord &R = own[rec_send_index[j]];
+      const double *fb = contact_ret[j].v, *d = R.dx;
+      // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised
       virial[0] += d[0] * fb[0];
       virial[1] += d[1] * fb[1];
       virial[2] += d[2] * fb[2];
       virial[3] += 0.5 * (d[0] * fb[1] + d[1] * fb[0]);
       virial[4] += 0.5 * (d[0] * fb[2] + d[2] * fb[0]);
       virial[5] += 0.5 * (d[1] * fb[2] + d[2] * fb[1]);
-    }
-    const bool sticking = st.stick && R.mu_s > 0.0;
-    const int ma = atom->map(R.tag_a), mb = atom->map(R.tag_b);
-    if (ma >= 0 && ma < nlocal) {
-      for (int k = 0; k < 3; k++) friction[ma][k] -= fb[k];
-      friction[ma][3] += sticking;
-    }
-    if (mb >= 0 && mb < nlocal) {
-      for (int k = 0; k < 3; k++) friction[mb][k] += fb[k];
-      friction[mb][3] += sticking;
+      const int ma = atom->map(R.tag_a), mb = atom->map(R.tag_b);
+      if (ma >= 0 && ma < nzero) {
+        for (int k = 0; k < 3; k++) friction[ma][k] -= fb[k];
+        friction[ma][3] += fb[3];
+      }
+      if (mb >= 0 && mb < nzero) {
+        for (int k = 0; k < 3; k++) friction[mb][k] += fb[k];
+        friction[mb][3] += fb[3];
+      }
     }
   }
   if (comm->nprocs > 1) comm->reverse_comm_fix(owner, COMM_REVERSE);
@@ -391,20 +504,31 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
 
   a = {atom->x, atom->f, atom->torque, AtomVecFiberSeg::quat_of(atom), AtomVecFiberSeg::rest_of(atom), atom->radius,
        AtomVecFiberSeg::halflen_of(atom), AtomVecFiberSeg::prev_of(atom), AtomVecFiberSeg::next_of(atom)};
+  if (getenv("FIBER_BARRIER")) MPI_Barrier(world);
   const double t0 = seconds();
   // 1. ghosts carry their owners' total force and torque
   if (comm->nprocs > 1 && joint) comm->forward_comm_fix(owner, COMM_FORWARD);
   // 2-3.
-  const bool contacts = gather_records();
+  const bool contacts = have_clusters = find_clusters();
   const FiberNumerics::FiberChainList *L = joint ? &joint->chains() : nullptr;
   solve.begin(L ? L->version : 0, L ? static_cast<int>(L->atom.size()) : 0);
   chain_fiber.clear();
   const double gap = add_local_chains(solve, project);
   if (contacts) {
-    gather_clustered(solve);
+    send_clusters(solve);
     add_contacts(solve, flow);
-  } else
+  } else {
     cluster_body.clear();
+    gathered.clear();
+    records.clear();
+    order.clear();
+    seg_send_index.clear();
+    rec_send_index.clear();
+    seg_send_counts.assign(comm->nprocs, 0);
+    seg_recv_counts.assign(comm->nprocs, 0);
+    rec_send_counts.assign(comm->nprocs, 0);
+    rec_recv_counts.assign(comm->nprocs, 0);
+  }
   const double t1 = seconds();
   // 4.
   if (!solve.solve(flow, stage)) {
@@ -475,14 +599,18 @@ void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
 int FiberSolveExchange::pack_reverse(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; i++)
+  for (int i = first; i < first + n; i++) {
     for (int k = 0; k < 9; k++) buf[m++] = result[i][k];
+    for (int k = 0; k < 4; k++) buf[m++] = friction[i][k];
+  }
   return m;
 }
 
 void FiberSolveExchange::unpack_reverse(int n, int *list, double *buf)
 {
   int m = 0;
-  for (int i = 0; i < n; i++)
+  for (int i = 0; i < n; i++) {
     for (int k = 0; k < 9; k++) result[list[i]][k] += buf[m++];
+    for (int k = 0; k < 4; k++) friction[list[i]][k] += buf[m++];
+  }
 }

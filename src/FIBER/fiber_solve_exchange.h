@@ -6,17 +6,21 @@
      1. ghosts get the total force and torque of their owners (more than one
         rank: a fiber is solved from copies of its segments);
      2. the contact records of pair fiber/friction (static friction, implicit
-        normals) of all ranks are gathered and sorted by (tag, tag, image):
-        fibers linked by them form clusters (union-find over fiber IDs);
+        normals) link fibers into clusters: the fiber pairs of all records
+        are gathered on every rank (union-find over fiber IDs), and each
+        cluster is named by its smallest fiber ID;
      3. every fiber of fix fiber/joint's list (those whose middle segment
         this rank owns) is unwrapped and, at the end of a step, projected
-        (7.3b); fibers outside clusters go to the solve as chains, those in
-        clusters are gathered on every rank, sorted by their first tag, with
-        the unjointed segments of clustered fibers;
-     4. the solve; every rank solves every cluster with the same data, so
-        the result does not depend on the number of ranks;
-     5. constraint forces, torques and projection displacements go to the
-        owners of the segments (reverse communication of the copies' values).
+        (7.3b); fibers outside clusters go to this rank's solve as chains;
+        the fibers of a cluster and its contact records go to one rank, the
+        one that sends the fiber the cluster is named after, which adds them
+        sorted by their first tags and by (tag, tag, image), so that the
+        result does not depend on the number of ranks;
+     4. the solve: every rank its chains and its clusters;
+     5. constraint forces and torques go back to the ranks that sent the
+        fibers, contact forces to the ranks of the records; with the
+        projection displacements they reach the owners of the segments by
+        the reverse communication of the copies' values.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_FIBER_SOLVE_EXCHANGE_H
@@ -51,13 +55,13 @@ class FiberSolveExchange : protected Pointers {
   // of implicit normal forces) 0-2, sticking contacts 3; nullptr before the
   // first solve with contact rows
   double **friction;
-  double virial[6];    // friction part of the contact virial (rank 0 holds it all)
+  double virial[6];    // friction part of the contact virial, of this rank's records (sum over ranks)
   double wall[2];      // wall time of the chains (local fibers) and of the clusters (gather, solve)
 
   // communication through the owner fix: forward = force and torque before
   // a solve, or the projection of the owners to their ghosts after it;
-  // reverse = result
-  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = 9;
+  // reverse = result and friction
+  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = 13;
   // after the owners applied result 6-8: ghosts move with their owners, so
   // that everything after the solve sees one configuration
   void project_ghosts();
@@ -80,23 +84,41 @@ class FiberSolveExchange : protected Pointers {
   class PairFiberFriction *pair;
   int nmax;
   bool forward_projection;    // what the forward communication carries
+  bool have_clusters;         // the last solve had contact rows (on some rank)
   double **ghost_dx;          // projection received by ghosts (sent on to further images)
   std::vector<std::int64_t> chain_fiber;    // fiber ID of each chain of the solve
 
-  std::vector<FiberNumerics::ContactRecord> records;
-  std::vector<int> order;
+  struct Edge {
+    std::int64_t fa, fb;
+  };
+  struct Solver {                  // the rank that solves a cluster, by its name
+    std::int64_t key;
+    int rank;
+  };
+  struct Back {                    // a result going back: force, torque / contact force, sticking
+    double v[6];
+  };
+  std::vector<Edge> local_edges, edges;
+  std::vector<FiberNumerics::ContactRecord> records, rec_send;    // records: those this rank solves
+  std::vector<int> order;                                          // records in the order of the solve
   std::vector<int> fiber_slot, parent;
-  std::vector<std::int64_t> slot_fiber;
+  std::vector<std::int64_t> slot_fiber, slot_key;
   std::vector<char> clustered;    // per fiber ID
-  std::vector<Segment> mine, gathered;
+  std::vector<Solver> named, solver;
+  std::vector<Segment> mine, seg_send, gathered;    // gathered: the segments this rank solves
+  std::vector<int> mine_atom;                       // atom (copy) of each segment of mine
+  std::vector<int> seg_dest, seg_send_index, seg_send_counts, seg_recv_counts;
+  std::vector<int> rec_dest, rec_send_index, rec_send_counts, rec_recv_counts;
+  std::vector<int> gathered_body;                   // body of the solve of each gathered segment
+  std::vector<Back> body_back, body_ret, contact_back, contact_ret;
   std::vector<int> block_order;
   std::vector<std::pair<std::int64_t, int>> cluster_body;    // (tag, body of the solve), sorted
   std::vector<FiberNumerics::ChainLink> links;
   std::vector<Eigen::Vector3d> dx;
-  std::vector<int> counts, displs;
+  std::vector<int> counts, displs, scount, sdispl, rcount, rdispl;
 
   void grow();
-  bool gather_records();
+  bool find_clusters();
   int find(int s);
   bool fiber_clustered(std::int64_t m) const
   {
@@ -114,10 +136,14 @@ class FiberSolveExchange : protected Pointers {
   Segment segment_of(const FiberNumerics::ChainLink &K, int i, std::int64_t fiber, std::int64_t head, int position,
                      int length, const double *rest, double kb, double kt) const;
   double add_local_chains(FiberNumerics::VelocitySolve &solve, bool project);
-  void gather_clustered(FiberNumerics::VelocitySolve &solve);
+  int solver_of(std::int64_t fiber);
+  void send_clusters(FiberNumerics::VelocitySolve &solve);
+  void by_destination(const std::vector<int> &dest, std::vector<int> &index, std::vector<int> &count);
   void add_contacts(FiberNumerics::VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow);
   void scatter(const FiberNumerics::VelocitySolve &solve);
   template <class T> void allgather(const std::vector<T> &in, std::vector<T> &out);
+  template <class T>
+  void alltoallv(const std::vector<T> &in, const std::vector<int> &count, std::vector<T> &out, std::vector<int> &got);
 };
 
 }    // namespace LAMMPS_NS

@@ -583,8 +583,7 @@ void FixFiberInertialess::reset_dt()
 
 /* ----------------------------------------------------------------------
    outputs: see enum Output. The friction values are those of the last
-   solve (0 without contact rows) and the same on every rank (every rank
-   solves every cluster). 12 is the accuracy control of MODEL.md 7.1: keep
+   solve (0 without contact rows), over the clusters of all ranks. 12 is the accuracy control of MODEL.md 7.1: keep
    the change of a gap per step small against the radius.
 ------------------------------------------------------------------------- */
 
@@ -592,29 +591,35 @@ double FixFiberInertialess::compute_vector(int n)
 {
   if (max_stamp != update->ntimestep) {
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
+    const FiberNumerics::SolveStats &st = solve.stats();
+    const double sums[4] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
+                            static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals)};
+    const double maxs[4] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
+                            st.gap_change};
+    MPI_Allreduce(sums, contact_sum, 4, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(maxs, contact_max, 4, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
-  const FiberNumerics::SolveStats &st = solve.stats();
   switch (n + 1) {
     case REL_SPEED: return global_max[0];
     case REL_STEP: return global_max[0] * dtv;
     case SPIN: return global_max[1];
     case ROTATION_STEP: return global_max[1] * dtv;
-    case STICKING: return st.sticking;
-    case SLIDING: return st.sliding;
-    case PASSES: return st.passes;
-    case CLUSTER_RESIDUAL: return st.cluster_residual;
-    case CLUSTERS: return st.clusters;
-    case LARGEST_CLUSTER: return st.largest_cluster;
-    case IMPLICIT_NORMALS: return st.implicit_normals;
-    default: return st.gap_change;
+    case STICKING: return contact_sum[0];
+    case SLIDING: return contact_sum[1];
+    case PASSES: return contact_max[0];
+    case CLUSTER_RESIDUAL: return contact_max[1];
+    case CLUSTERS: return contact_sum[2];
+    case LARGEST_CLUSTER: return contact_max[2];
+    case IMPLICIT_NORMALS: return contact_sum[3];
+    default: return contact_max[3];
   }
 }
 
 /* for the other FIBER styles: "mobility" (FiberNumerics::MobilityModel),
    "eta0", and the contact forces of the last solve: "friction_force" (per
-   atom: force 0-2, sticking contacts 3), "friction_virial" (6, rank 0 holds
-   it all) */
+   atom: force 0-2, sticking contacts 3), "friction_virial" (6, each rank the
+   part of its contact records: sum over ranks) */
 
 void *FixFiberInertialess::extract(const char *name, int &dim)
 {

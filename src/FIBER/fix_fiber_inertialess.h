@@ -102,6 +102,10 @@ class FixFiberInertialess : public Fix {
   int resolve_first;    // a force fix after this one: its setup force came late
 
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
+  // the contact figures of the last solve over the ranks (each solves its
+  // clusters): sums (sticking, sliding, clusters, implicit normals) and
+  // maxima (passes, residual, largest cluster, gap change)
+  double contact_sum[4], contact_max[4];
   double times[3], t_fix;
   bigint max_stamp;
 

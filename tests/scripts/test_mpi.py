@@ -68,6 +68,49 @@ FRICTION = FIBERS.replace("fix push all addforce 0.0 0.01 0.02\n", "").replace(
     "f_joint[1] f_joint[2]", "f_joint[1] f_joint[2] c_sig[13] f_move[5] f_move[6] f_move[9] f_move[10] f_move[11]")
 
 
+# a frictional floc: helices (theta_eq 0.8, phi_eq 0.7, mu_s 20) flocculate
+# within ~10 strain units into one cluster of most of the 800 segments; from
+# its restart at strain 10, on 1, 2 and 4 ranks. A cluster of more than half
+# the segments has fibers of several ranks (each owns about a quarter of them
+# on 4), and fibers of length L = 10 in a cell of 20 cross the periodic and
+# the sheared boundary: the cluster is gathered from all ranks, solved by one
+# and its forces sent back
+FLOC_BUILD = """
+units lj
+atom_style fiberseg
+bond_style zero
+read_data fibers.data
+bond_coeff *
+special_bonds lj 0.0 1.0 1.0
+pair_style fiber/friction normal implicit
+pair_coeff * * scaled 900 20 20
+timestep 0.004
+fix flow all deform 1 xz erate 1.0 remap v flip yes
+fix move all fiber/inertialess eta0 1.0
+fix joint all fiber/joint seff 0.05
+thermo 500
+run 2500
+write_restart floc.restart
+"""
+
+FLOC = """
+read_restart floc.restart
+special_bonds lj 0.0 1.0 1.0
+pair_style fiber/friction normal implicit
+pair_coeff * * scaled 900 20 20
+fix flow all deform 1 xz erate 1.0 remap v flip yes
+fix move all fiber/inertialess eta0 1.0
+fix joint all fiber/joint seff 0.05
+compute sig all stress/slenderbody
+compute p all property/atom px py pz
+fix out all ave/time 25 1 25 c_sig[1] c_sig[5] c_sig[7] c_sig[13] f_move[5] f_move[9] f_move[10] file stress.txt format " %.17g"
+fix gap all ave/time 1 25 25 f_joint[3] mode scalar ave one file gap.txt
+dump d all custom 200 traj.dump id x y z c_p[1] c_p[2] c_p[3] omegax omegay omegaz
+dump_modify d sort id format float %.17g
+run 200
+"""
+
+
 def write_fibers(path, nl3=3):
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     env = dict(os.environ, PYTHONPATH=os.path.join(repo, "python"))
@@ -150,6 +193,30 @@ def main():
         sig = out[1][1]
         res.check(min(r[8] for r in sig) > 0 and max(r[9] for r in sig) > 0,
                   "friction: sticking contacts at every output, sliding ones too", str([r[8:10] for r in sig]))
+    floc_dir = os.path.join(base, "floc_build")
+    os.makedirs(floc_dir)
+    repo = os.path.join(os.path.dirname(__file__), "..", "..")
+    subprocess.run([sys.executable, "-m", "lammps_fiber.build", "fibers", "--nseg", "5", "--rp", "75", "--nl3", "20",
+                    "--zeta", "2", "--theta", "0.8", "--phi", "0.7", "--seed", "1", "-o",
+                    os.path.join(floc_dir, "fibers.data")],
+                   check=True, env=dict(os.environ, PYTHONPATH=os.path.join(repo, "python")), capture_output=True)
+    rc, log = run_lmp(FLOC_BUILD, floc_dir, nprocs=1, timeout=600)
+    res.check(rc == 0, "floc: built (strain 10, 1 rank)", log[-2000:] if rc != 0 else "")
+    if rc == 0:
+        out = run_scene(res, base, "floc", FLOC,
+                        lambda d: os.symlink(os.path.join(floc_dir, "floc.restart"), os.path.join(d, "floc.restart")))
+        compare(res, "floc", out, 20.0)
+        for np, (traj, sig) in sorted(out.items()):
+            # the largest joint gap before projection (a few 1e-6 here; its
+            # round-off, ~1e-15, is that of positions ~10, so it is not part
+            # of the relative comparison): the hard-case bound 1e-3 l
+            gaps = read_stress(os.path.join(base, "floc_np%d" % np, "gap.txt"))
+            res.check(len(gaps) == 8 and max(r[1] for r in gaps) < 1e-3,
+                      "floc on %d ranks: joint gaps < 1e-3 l (l = 1)" % np, str([r[1] for r in gaps]))
+            largest = min(r[7] for r in sig)
+            res.check(largest > 400 and min(r[5] for r in sig) > 100,
+                      "floc on %d ranks: one cluster of more than half the 800 segments, > 100 sticking contacts" % np,
+                      "largest cluster %g, sticking %g" % (largest, min(r[5] for r in sig)))
     res.finish()
 
 
