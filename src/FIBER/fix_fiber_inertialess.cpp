@@ -40,7 +40,7 @@ constexpr int NHIST = 9;
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
-    max_stamp(-1), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
+    max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
     lamda0(nullptr), nmax_lamda(0)
 {
   double eta0 = -1.0;
@@ -283,6 +283,7 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   double vmax2 = 0.0, wmax2 = 0.0;
+  int fastest = -1;
   Eigen::Vector3d vi, wi;
   const bool ab2 = scheme == AB2 && history;
 
@@ -320,8 +321,21 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
     omega[i][0] = wi[0];
     omega[i][1] = wi[1];
     omega[i][2] = wi[2];
-    vmax2 = std::max(vmax2, u.squaredNorm());
+    if (!(u.squaredNorm() <= vmax2)) {
+      vmax2 = u.squaredNorm();
+      fastest = i;
+    }
     wmax2 = std::max(wmax2, wi.squaredNorm());
+  }
+  // a segment that would move (relative to the flow) by half the ghost
+  // cutoff in one step leaves its joint partners and contacts behind: the
+  // step is unstable, stop with the reason rather than lose atoms
+  if (fastest >= 0 && !(std::sqrt(vmax2) * dtv < 0.5 * comm_cutoff)) {
+    error->one(FLERR, fmt::format("Fix fiber/inertialess: segment {} would move {:.4g} relative to the flow in one "
+                                  "step (velocity {:.4g}), more than half the ghost cutoff {:.4g}: the solve is "
+                                  "unstable at timestep {:.4g} (stiff contacts, e.g. in a frictional floc?); reduce "
+                                  "the timestep (the gap change per step, f_{}[12], should stay below ~0.05 radius)",
+                                  atom->tag[fastest], std::sqrt(vmax2) * dtv, std::sqrt(vmax2), comm_cutoff, dtv, id));
   }
   if (project) exchange->project_ghosts();
   local_max[0] = std::sqrt(vmax2);
@@ -334,6 +348,7 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
 void FixFiberInertialess::setup(int /*vflag*/)
 {
   dtv = update->dt;
+  comm_cutoff = std::max(comm->cutghostuser, neighbor->cutneighmax);
   if (joint) {
     const AmbientFlow flow = current_flow();
     joint->setup_run(solve.mobility.eta0, std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum()), groupbit, id);
@@ -568,8 +583,9 @@ void FixFiberInertialess::post_run()
   double all[3];
   MPI_Allreduce(times, all, 3, MPI_DOUBLE, MPI_MAX, world);
   if (comm->me == 0)
-    utils::logmesg(lmp, "fix {} (fiber/inertialess) wall time: {:.4g} s fiber solves, {:.4g} s friction "
-                        "clusters (gather, solve), {:.4g} s segment velocities and advance (largest over ranks)\n",
+    utils::logmesg(lmp, "fix {} (fiber/inertialess) wall time: {:.4g} s fiber solves, {:.4g} s filling the "
+                        "solve and friction clusters (gather, solve, scatter), {:.4g} s segment velocities and "
+                        "advance (largest over ranks)\n",
                    id, all[0], all[1], all[2]);
 }
 

@@ -79,7 +79,8 @@ class FixFiberInertialess : public Fix {
   double viscosity() const { return solve.mobility.eta0; }
   FiberNumerics::AmbientFlow current_flow() const;
   // wall time (this rank) since the last setup: 0 fibers solved alone
-  // (chains), 1 friction clusters (gather, solve), 2 the rest of this fix
+  // (chains), 1 the rest of the solve (filling it, the friction clusters: gather, solve,
+  // scatter), 2 the rest of this fix
   // (segment velocities, advance, box)
   const double *solve_times() const { return times; }
 
@@ -106,6 +107,7 @@ class FixFiberInertialess : public Fix {
   // clusters): sums (sticking, sliding, clusters, implicit normals) and
   // maxima (passes, residual, largest cluster, gap change)
   double contact_sum[4], contact_max[4];
+  double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;
   bigint max_stamp;
 

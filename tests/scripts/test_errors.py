@@ -59,6 +59,10 @@ CASES = [
     ("unknown fix keyword", None, "fix move all fiber/inertialess eta0 1 foo 2\n", "keyword foo is unknown"),
     ("keyword without value", None, "fix move all fiber/inertialess eta0\n", "keyword eta0 needs a value"),
     ("oblate segment", "1 1 1 0.9 1.0 1 0 0 0 5 5 5", FIX + "run 1\n", "gives spheroid aspect ratio r_e = 0.77"),
+    # a step that would carry a segment past half the ghost cutoff: stopped
+    # with the reason (instead of lost atoms later)
+    ("unstable step", None, "comm_modify cutoff 2.0\nfix push all addforce 1e3 0 0\n" + FIX + "timestep 0.1\nrun 1\n",
+     "segment 1 would move"),
     ("deform remap x", None, "fix d all deform 1 xz erate 1 remap x\n" + FIX + "run 1\n", "use fix deform with 'remap v'"),
     ("compute without integrator", None, "compute s all stress/slenderbody\nthermo_style custom c_s[1]\nrun 0\n",
      "needs fix fiber/inertialess"),
