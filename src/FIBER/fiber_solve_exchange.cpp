@@ -322,8 +322,14 @@ void FiberSolveExchange::send_clusters(VelocitySolve &solve)
   rec_send.resize(own.size());
   for (size_t j = 0; j < own.size(); j++) rec_send[j] = own[rec_send_index[j]];
   alltoallv(rec_send, rec_send_counts, records, rec_recv_counts);
+  add_solved_clusters(solve);
+}
 
-  // the fibers this rank solves
+/* the clusters this rank solves: their fibers in the order of first tags,
+   their contacts in the order of (tag, tag, image) */
+
+void FiberSolveExchange::add_solved_clusters(VelocitySolve &solve)
+{
   block_order.clear();
   for (int k = 0; k < static_cast<int>(gathered.size()); k++)
     if (gathered[k].position == 0) block_order.push_back(k);
@@ -350,7 +356,6 @@ void FiberSolveExchange::send_clusters(VelocitySolve &solve)
     }
   }
   std::sort(cluster_body.begin(), cluster_body.end());
-  // its contacts
   const int nrec = static_cast<int>(records.size());
   order.resize(nrec);
   std::iota(order.begin(), order.end(), 0);
@@ -436,57 +441,64 @@ void FiberSolveExchange::scatter(const VelocitySolve &solve)
   const int nzero = comm->nprocs > 1 ? nlocal + atom->nghost : nlocal;
   for (int i = 0; i < nzero; i++) friction[i][0] = friction[i][1] = friction[i][2] = friction[i][3] = 0.0;
   for (double &v : virial) v = 0.0;
-  if (have_clusters) {    // the same on every rank
-    // constraint forces of the solved clusters' bodies, in the order received
-    body_back.resize(gathered.size());
-    for (size_t g = 0; g < gathered.size(); g++) {
-      const Eigen::Vector3d &F = solve.force(gathered_body[g]), &T = solve.torque(gathered_body[g]);
-      for (int k = 0; k < 3; k++) {
-        body_back[g].v[k] = F[k];
-        body_back[g].v[3 + k] = T[k];
-      }
-    }
-    // contact forces of the solve (friction, change of the implicit normal
-    // force) on b, and whether it sticks, in the order received
-    contact_back.resize(records.size());
-    for (size_t q = 0; q < order.size(); q++) {
-      const ContactRecord &R = records[order[q]];
-      const FiberNumerics::ContactState &st = solve.contact(static_cast<int>(q));
-      const Eigen::Vector3d fb = st.f + st.dfn * vec(R.n);
-      Back &B = contact_back[order[q]];
-      for (int k = 0; k < 3; k++) B.v[k] = fb[k];
-      B.v[3] = st.stick && R.mu_s > 0.0 ? 1.0 : 0.0;
-    }
-    alltoallv(body_back, seg_recv_counts, body_ret, seg_send_counts);
-    alltoallv(contact_back, rec_recv_counts, contact_ret, rec_send_counts);
-    for (size_t j = 0; j < body_ret.size(); j++) {
-      double *r = result[mine_atom[seg_send_index[j]]];
-      for (int k = 0; k < 6; k++) r[k] += body_ret[j].v[k];
-    }
-    // this rank's records: contact stress (MODEL.md 5.4 c) and per atom
-    const std::vector<ContactRecord> &own = pair->contact_records();
-    for (size_t j = 0; j < contact_ret.size(); j++) {
-      const ContactRecord &R = own[rec_send_index[j]];
-      const double *fb = contact_ret[j].v, *d = R.dx;
-      // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised
-      virial[0] += d[0] * fb[0];
-      virial[1] += d[1] * fb[1];
-      virial[2] += d[2] * fb[2];
-      virial[3] += 0.5 * (d[0] * fb[1] + d[1] * fb[0]);
-      virial[4] += 0.5 * (d[0] * fb[2] + d[2] * fb[0]);
-      virial[5] += 0.5 * (d[1] * fb[2] + d[2] * fb[1]);
-      const int ma = atom->map(R.tag_a), mb = atom->map(R.tag_b);
-      if (ma >= 0 && ma < nzero) {
-        for (int k = 0; k < 3; k++) friction[ma][k] -= fb[k];
-        friction[ma][3] += fb[3];
-      }
-      if (mb >= 0 && mb < nzero) {
-        for (int k = 0; k < 3; k++) friction[mb][k] += fb[k];
-        friction[mb][3] += fb[3];
-      }
+  if (have_clusters) return_cluster_results(solve, nzero);    // the same on every rank
+  if (comm->nprocs > 1) comm->reverse_comm_fix(owner, COMM_REVERSE);
+}
+
+/* the solvers' results back to the ranks that sent the fibers and records:
+   constraint forces onto the copies of the segments, contact forces into
+   the contact virial and, per atom, onto the (copies of the) two segments */
+
+void FiberSolveExchange::return_cluster_results(const VelocitySolve &solve, int nzero)
+{
+  // constraint forces of the solved clusters' bodies, in the order received
+  body_back.resize(gathered.size());
+  for (size_t g = 0; g < gathered.size(); g++) {
+    const Eigen::Vector3d &F = solve.force(gathered_body[g]), &T = solve.torque(gathered_body[g]);
+    for (int k = 0; k < 3; k++) {
+      body_back[g].v[k] = F[k];
+      body_back[g].v[3 + k] = T[k];
     }
   }
-  if (comm->nprocs > 1) comm->reverse_comm_fix(owner, COMM_REVERSE);
+  // contact forces of the solve (friction, change of the implicit normal
+  // force) on b, and whether it sticks, in the order received
+  contact_back.resize(records.size());
+  for (size_t q = 0; q < order.size(); q++) {
+    const ContactRecord &R = records[order[q]];
+    const FiberNumerics::ContactState &st = solve.contact(static_cast<int>(q));
+    const Eigen::Vector3d fb = st.f + st.dfn * vec(R.n);
+    Back &B = contact_back[order[q]];
+    for (int k = 0; k < 3; k++) B.v[k] = fb[k];
+    B.v[3] = st.stick && R.mu_s > 0.0 ? 1.0 : 0.0;
+  }
+  alltoallv(body_back, seg_recv_counts, body_ret, seg_send_counts);
+  alltoallv(contact_back, rec_recv_counts, contact_ret, rec_send_counts);
+  for (size_t j = 0; j < body_ret.size(); j++) {
+    double *r = result[mine_atom[seg_send_index[j]]];
+    for (int k = 0; k < 6; k++) r[k] += body_ret[j].v[k];
+  }
+  // this rank's records: contact stress (MODEL.md 5.4 c) and per atom
+  const std::vector<ContactRecord> &own = pair->contact_records();
+  for (size_t j = 0; j < contact_ret.size(); j++) {
+    const ContactRecord &R = own[rec_send_index[j]];
+    const double *fb = contact_ret[j].v, *d = R.dx;
+    // (x_a - x_b) F_a with F_a = -f: dx f, symmetrised
+    virial[0] += d[0] * fb[0];
+    virial[1] += d[1] * fb[1];
+    virial[2] += d[2] * fb[2];
+    virial[3] += 0.5 * (d[0] * fb[1] + d[1] * fb[0]);
+    virial[4] += 0.5 * (d[0] * fb[2] + d[2] * fb[0]);
+    virial[5] += 0.5 * (d[1] * fb[2] + d[2] * fb[1]);
+    const int ma = atom->map(R.tag_a), mb = atom->map(R.tag_b);
+    if (ma >= 0 && ma < nzero) {
+      for (int k = 0; k < 3; k++) friction[ma][k] -= fb[k];
+      friction[ma][3] += fb[3];
+    }
+    if (mb >= 0 && mb < nzero) {
+      for (int k = 0; k < 3; k++) friction[mb][k] += fb[k];
+      friction[mb][3] += fb[3];
+    }
+  }
 }
 
 /* ---------------------------------------------------------------------- */

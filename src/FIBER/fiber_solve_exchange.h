@@ -138,6 +138,8 @@ class FiberSolveExchange : protected Pointers {
   double add_local_chains(FiberNumerics::VelocitySolve &solve, bool project);
   int solver_of(std::int64_t fiber);
   void send_clusters(FiberNumerics::VelocitySolve &solve);
+  void add_solved_clusters(FiberNumerics::VelocitySolve &solve);
+  void return_cluster_results(const FiberNumerics::VelocitySolve &solve, int nzero);
   void by_destination(const std::vector<int> &dest, std::vector<int> &index, std::vector<int> &count);
   void add_contacts(FiberNumerics::VelocitySolve &solve, const FiberNumerics::AmbientFlow &flow);
   void scatter(const FiberNumerics::VelocitySolve &solve);

@@ -349,6 +349,7 @@ void FixFiberInertialess::setup(int /*vflag*/)
 {
   dtv = update->dt;
   comm_cutoff = std::max(comm->cutghostuser, neighbor->cutneighmax);
+  if (!(comm_cutoff > 0.0)) comm_cutoff = 1e300;    // no ghosts to leave behind: no check
   if (joint) {
     const AmbientFlow flow = current_flow();
     joint->setup_run(solve.mobility.eta0, std::sqrt(2.0 * (flow.E.array() * flow.E.array()).sum()), groupbit, id);
