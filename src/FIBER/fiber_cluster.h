@@ -18,6 +18,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/StdVector>
+#include <cstdint>
 #include <vector>
 
 namespace FiberNumerics {
@@ -58,6 +60,11 @@ struct ClusterContact {
   // the step, c = 1/(a dt F_N), clamped at F_N + dF >= 0; 0: explicit (fn is
   // in the bodies' F, T and stays as it is)
   double compliance = 0.0;
+  // who the contact is, to find it again in the next solve (the heun
+  // predictor starts from the active set of the step's first solve): its
+  // segments' atom IDs and the lattice image of b
+  std::int64_t tag_a = 0, tag_b = 0;
+  int image[3] = {0, 0, 0};
 };
 
 struct ContactState {
@@ -164,8 +171,15 @@ class ClusterSolver {
   std::vector<char> stick, pressed;
   std::vector<Eigen::Vector3d> slip_force;
   std::vector<Eigen::Matrix<double, 3, 2>> tangents;
-  std::vector<double> dfn, zJ, lamJ, rhsJ, b_contact, lambda_contact, lambda_active, b_active, reg_active, work;
-  std::vector<double> S, S_active, S_factor;    // dense, row-major n x n
+  // buffers that Eigen's dynamic-size kernels work on are aligned
+  // allocations: with std::vector their alignment follows the heap (which
+  // other threads of the MPI library change), and so would the order of
+  // Eigen's vectorised sums, and the result in the last bit
+  using AlignedVector = std::vector<double, Eigen::aligned_allocator<double>>;
+  std::vector<double> dfn, zJ, lamJ, rhsJ, b_contact, lambda_contact;
+  AlignedVector lambda_active, b_active, reg_active, work;
+  std::vector<double> S;                        // dense, row-major n x n
+  AlignedVector S_active, S_factor;             // dense, row-major na x na
 };
 
 // one-call form (tests)

@@ -407,9 +407,12 @@ void FiberSolveExchange::add_contacts(VelocitySolve &solve, const FiberNumerics:
     C.mu_s = R.mu_s;
     C.mu_k = R.mu_k;
     C.compliance = R.compliance;
-    const Eigen::Vector3d S = FiberNumerics::lattice_shift(domain->h, domain->h_inv, domain->periodicity,
-                                                           solve.body(C.a).x + vec(R.dx) - solve.body(C.b).x);
-    C.image_velocity = flow.Gamma * S;
+    const FiberNumerics::LatticeImage n = FiberNumerics::nearest_image(
+        domain->h_inv, domain->periodicity, solve.body(C.a).x + vec(R.dx) - solve.body(C.b).x);
+    C.image_velocity = flow.Gamma * FiberNumerics::lattice_vector(domain->h, n);
+    C.tag_a = R.tag_a;
+    C.tag_b = R.tag_b;
+    for (int k = 0; k < 3; k++) C.image[k] = n[k];
     solve.add_contact(C);
   }
 }

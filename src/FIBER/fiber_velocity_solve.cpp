@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <tuple>
 
 namespace FiberNumerics {
 
@@ -137,14 +138,25 @@ bool VelocitySolve::solve_chains(const AmbientFlow &flow, Stage stage)
   const bool same = kept_layout == layout && kept_hinges == hinges && kept_dt == dt;
   const bool batches = hinges == HingeMode::Implicit;
   if (stage == Stage::Predictor && same && batches) {
-    const int nb = static_cast<int>(batch_chains.size()) / LANES;
+    // the batches of the Full solve by their chains' keep slots: a chain's
+    // index in this solve differs when the set of clustered fibers changed
+    chain_of_slot.assign(keep_ok.size(), -1);
+    for (int c = 0; c < nch; c++)
+      if (chain_keep[c] >= 0) chain_of_slot[chain_keep[c]] = c;
+    const int nb = static_cast<int>(batch_slots.size()) / LANES;
+    batch_chains.resize(batch_slots.size());
     for (int b = 0; b < nb; b++) {
       bool alone = true;
-      for (int c = 0; c < LANES; c++) alone = alone && cluster_of_chain[batch_chains[LANES * b + c]] < 0;
+      for (int k = 0; k < LANES; k++) {
+        const int c = chain_of_slot[batch_slots[LANES * b + k]];
+        batch_chains[LANES * b + k] = c;
+        alone = alone && c >= 0 && cluster_of_chain[c] < 0;
+      }
       if (alone) solve_batch(flow, b, true);
     }
   } else if (batches) {
     batch_chains.clear();
+    batch_slots.clear();
     for (auto &w : waiting) w.clear();
     for (int c = 0; c < nch; c++) {
       const int n = chain_length(c);
@@ -155,9 +167,13 @@ bool VelocitySolve::solve_chains(const AmbientFlow &flow, Stage stage)
       if (static_cast<int>(w.size()) < LANES) continue;
       const int b = static_cast<int>(batch_chains.size()) / LANES;
       batch_chains.insert(batch_chains.end(), w.begin(), w.end());
+      for (const int k : w) batch_slots.push_back(chain_keep[k]);
       w.clear();
       if (static_cast<int>(batch_keep.size()) <= b) batch_keep.resize(b + 1);
-      if (!solve_batch(flow, b, false)) batch_chains.resize(LANES * b);    // one by one below
+      if (!solve_batch(flow, b, false)) {    // one by one below
+        batch_chains.resize(LANES * b);
+        batch_slots.resize(LANES * b);
+      }
     }
   }
   for (int c = 0; c < nch; c++) {
@@ -222,11 +238,16 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     ccontact_of.push_back(q);
   }
   // the heun predictor starts from the active set of the step's first solve:
-  // within a step contacts only leave it (MODEL.md 7.5, algorithm A)
-  const bool warm = stage == Stage::Predictor && kept_layout == layout && kept_states.size() == contacts.size();
+  // within a step contacts only leave it (MODEL.md 7.5, algorithm A); each
+  // contact by its identity (the contact set of the predictor's force
+  // evaluation differs), a new one sticking
+  const bool warm = stage == Stage::Predictor && kept_layout == layout;
   if (warm) {
     cstart.resize(ccontact_of.size());
-    for (size_t k = 0; k < ccontact_of.size(); k++) cstart[k] = kept_states[ccontact_of[k]];
+    for (size_t k = 0; k < ccontact_of.size(); k++) {
+      const ContactState *kept = kept_state_of(ccontacts[k]);
+      cstart[k] = kept ? *kept : ContactState{true, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false};
+    }
   }
   cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult, warm ? cstart.data() : nullptr);
   if (!cresult.ok) return false;
@@ -248,6 +269,19 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
   st.largest_cluster = std::max(st.largest_cluster, static_cast<int>(cbodies.size()));
   st.clusters++;
   return true;
+}
+
+const ContactState *VelocitySolve::kept_state_of(const ClusterContact &c) const
+{
+  if (c.tag_a == 0 && c.tag_b == 0) return nullptr;    // no identity: a cold start
+  const KeptContact key{c.tag_a, c.tag_b, {c.image[0], c.image[1], c.image[2]}, -1};
+  auto less = [](const KeptContact &u, const KeptContact &v) {
+    return std::tie(u.tag_a, u.tag_b, u.image[0], u.image[1], u.image[2]) <
+        std::tie(v.tag_a, v.tag_b, v.image[0], v.image[1], v.image[2]);
+  };
+  const auto it = std::lower_bound(kept_contacts.begin(), kept_contacts.end(), key, less);
+  if (it == kept_contacts.end() || less(key, *it)) return nullptr;
+  return &kept_states[it->index];
 }
 
 bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
@@ -291,6 +325,15 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
   st.cluster_seconds = seconds() - t1;
   if (stage == Stage::Full) {
     kept_states = states;
+    kept_contacts.resize(contacts.size());
+    for (size_t q = 0; q < contacts.size(); q++) {
+      const ClusterContact &c = contacts[q];
+      kept_contacts[q] = {c.tag_a, c.tag_b, {c.image[0], c.image[1], c.image[2]}, static_cast<int>(q)};
+    }
+    std::sort(kept_contacts.begin(), kept_contacts.end(), [](const KeptContact &u, const KeptContact &v) {
+      return std::tie(u.tag_a, u.tag_b, u.image[0], u.image[1], u.image[2]) <
+          std::tie(v.tag_a, v.tag_b, v.image[0], v.image[1], v.image[2]);
+    });
     kept_layout = layout;
     kept_hinges = hinges;
     kept_dt = dt;

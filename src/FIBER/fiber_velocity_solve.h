@@ -87,6 +87,14 @@ class VelocitySolve {
   std::vector<int> chain_first, chain_keep, chain_of_body, chain_parent, cluster_of_chain;
   std::vector<Eigen::Vector3d> Fc, Tc;
   std::vector<ContactState> states, kept_states;    // kept: of the last Full solve
+  // the contacts of kept_states by identity (tags, image), sorted
+  struct KeptContact {
+    std::int64_t tag_a, tag_b;
+    int image[3];
+    int index;
+  };
+  std::vector<KeptContact> kept_contacts;
+  const ContactState *kept_state_of(const ClusterContact &c) const;
   SolveStats st;
 
   // kept factors and multipliers of chains solved alone (by keep slot)
@@ -107,6 +115,7 @@ class VelocitySolve {
   ChainBatchSolver batch_solver;
   std::vector<std::vector<int>> waiting;     // by length: chains not yet in a batch
   std::vector<int> batch_chains;             // LANES per batch
+  std::vector<int> batch_slots, chain_of_slot;    // keep slots of the batches' chains; chain of a keep slot
   std::vector<ChainBatchSolver::Keep> batch_keep;
   std::vector<char> chain_done;
   ClusterSolver cluster_solver;

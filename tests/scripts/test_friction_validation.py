@@ -77,6 +77,12 @@ def mean(v):
     return sum(v) / len(v)
 
 
+# the helix floc runs at half the step: at dt gdot = 0.004 frictional flocs
+# end runs within strain 25-60 (pair_fiber_friction doc, "Frictional flocs:
+# the time step"); this scene did so at strain 5-10 (a joint pulled apart)
+DT_FLOC = 0.002
+
+
 def stability(res, base):
     # helices at mu_s 20
     d = os.path.join(base, "helix")
@@ -84,9 +90,9 @@ def stability(res, base):
     build(["fibers", "--nseg", "5", "--rp", "75", "--nl3", "20", "--zeta", "1.5", "--theta", "0.8", "--phi", "0.7",
            "--seed", "5"], os.path.join(d, "f.data"))
     nfib = round(20 * 1.5 ** 3)
-    steps = int(round(50 / DT))
-    every = int(round(0.5 / DT))
-    script = HEAD.format(data="f.data", cut=11, mu=20, dt=DT) + JOINT + TAIL.format(
+    steps = int(round(50 / DT_FLOC))
+    every = int(round(0.5 / DT_FLOC))
+    script = HEAD.format(data="f.data", cut=11, mu=20, dt=DT_FLOC) + JOINT + TAIL.format(
         nfib=nfib, every=every, thermo=every * 10, steps=steps, extra="f_joint[3]")
     if run(res, "helices mu_s 20, 50 strain units", d, script):
         s = series(d)
