@@ -309,17 +309,27 @@ static void add_explicit_hinges(const std::vector<Eigen::Vector3d> &Y, int n, Ei
   }
 }
 
+/* the common start of solve and refine: hinge terms and free velocities;
+   false for a segment alone (no joint: zero constraint force) */
+
+bool ChainSolver::set_up(const AmbientFlow &flow, const ChainLink *links, int n, const ChainJoint *joints,
+                         bool implicit, double dt, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc, ChainDiagnostics &diag)
+{
+  if (n < 2) {
+    if (n == 1) Fc[0].setZero(), Tc[0].setZero();
+    return false;
+  }
+  hinge_terms(links, n, joints, implicit, dt, diag);
+  free_velocities(flow, links, n, implicit);
+  return true;
+}
+
 void ChainSolver::solve(const AmbientFlow &flow, const ChainLink *links, int n, const ChainJoint *joints,
                         HingeMode mode, double dt, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc, ChainDiagnostics &diag,
                         const ChainKeep *keep)
 {
   const bool implicit = mode == HingeMode::Implicit;
-  if (n < 2) {
-    if (n == 1) Fc[0].setZero(), Tc[0].setZero();
-    return;
-  }
-  hinge_terms(links, n, joints, implicit, dt, diag);
-  free_velocities(flow, links, n, implicit);
+  if (!set_up(flow, links, n, joints, implicit, dt, Fc, Tc, diag)) return;
   if (keep && keep->orientation) *keep->orientation = links[n / 2].q;
   if (implicit) solve_impl<6>(links, n, Fc, Tc, diag, keep ? keep->f6 : nullptr, keep ? keep->lambda6 : nullptr);
   else {
@@ -333,12 +343,7 @@ void ChainSolver::refine(const AmbientFlow &flow, const ChainLink *links, int n,
                          const ChainKeep &keep)
 {
   const bool implicit = mode == HingeMode::Implicit;
-  if (n < 2) {
-    if (n == 1) Fc[0].setZero(), Tc[0].setZero();
-    return;
-  }
-  hinge_terms(links, n, joints, implicit, dt, diag);
-  free_velocities(flow, links, n, implicit);
+  if (!set_up(flow, links, n, joints, implicit, dt, Fc, Tc, diag)) return;
   const Eigen::Matrix3d R = keep.orientation ? (links[n / 2].q * keep.orientation->conjugate()).toRotationMatrix()
                                              : Eigen::Matrix3d::Identity();
   if (implicit) refine_impl<6>(links, n, Fc, Tc, keep.f6, keep.lambda6, R);

@@ -173,6 +173,8 @@ class ChainSolver {
     else return work3;
   }
 
+  bool set_up(const AmbientFlow &flow, const ChainLink *links, int n, const ChainJoint *joints, bool implicit, double dt,
+              Eigen::Vector3d *Fc, Eigen::Vector3d *Tc, ChainDiagnostics &diag);
   void hinge_terms(const ChainLink *links, int n, const ChainJoint *joints, bool implicit, double dt, ChainDiagnostics &diag);
   void free_velocities(const AmbientFlow &flow, const ChainLink *links, int n, bool implicit);
   template <int B> void solve_impl(const ChainLink *links, int n, Eigen::Vector3d *Fc, Eigen::Vector3d *Tc,

@@ -448,7 +448,7 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
   body_rows.resize(body_row_start[nb]);
   row_seen.assign(nr, -1);
   {
-    std::vector<int> &fill = row_mark;
+    std::vector<int> &fill = body_row_fill;
     fill.assign(body_row_start.begin(), body_row_start.end() - 1);
     for (int r = 0; r < nr; r++) {
       const ClusterContact &C = contacts[rows[r].contact];

@@ -161,7 +161,7 @@ class ClusterSolver {
   std::vector<Chain *> chains;
   int nchains = 0;
   std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;
-  std::vector<int> body_row_start, body_rows, row_seen, row_mark;    // contact rows of each body
+  std::vector<int> body_row_start, body_rows, body_row_fill, row_seen;    // contact rows of each body
   std::vector<Row> rows;
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;

@@ -308,21 +308,30 @@ void FiberSolveExchange::send_clusters(VelocitySolve &solve)
     if (g.position == 0 && slot_key[find(fiber_slot[g.fiber])] == g.fiber) named.push_back({g.fiber, comm->me});
   allgather(named, solver);
   std::sort(solver.begin(), solver.end(), [](const Solver &u, const Solver &v) { return u.key < v.key; });
-  // segments and records by destination
+  // segments and records to the solvers of their clusters
   seg_dest.resize(mine.size());
   for (size_t k = 0; k < mine.size(); k++) seg_dest[k] = solver_of(mine[k].fiber);
-  by_destination(seg_dest, seg_send_index, seg_send_counts);
-  seg_send.resize(mine.size());
-  for (size_t j = 0; j < mine.size(); j++) seg_send[j] = mine[seg_send_index[j]];
-  alltoallv(seg_send, seg_send_counts, gathered, seg_recv_counts);
+  send_to(mine, seg_dest, seg_send, seg_send_index, seg_send_counts, gathered, seg_recv_counts);
   const std::vector<ContactRecord> &own = pair->contact_records();
   rec_dest.resize(own.size());
   for (size_t r = 0; r < own.size(); r++) rec_dest[r] = solver_of(own[r].fiber_a);
-  by_destination(rec_dest, rec_send_index, rec_send_counts);
-  rec_send.resize(own.size());
-  for (size_t j = 0; j < own.size(); j++) rec_send[j] = own[rec_send_index[j]];
-  alltoallv(rec_send, rec_send_counts, records, rec_recv_counts);
+  send_to(own, rec_dest, rec_send, rec_send_index, rec_send_counts, records, rec_recv_counts);
   add_solved_clusters(solve);
+}
+
+/* items[k] to rank dest[k]: sent in the order of destinations (index: the
+   item of each sent one, count: how many to each rank); out: what this rank
+   received, got: how many from each rank */
+
+template <class T>
+void FiberSolveExchange::send_to(const std::vector<T> &items, const std::vector<int> &dest, std::vector<T> &send,
+                                 std::vector<int> &index, std::vector<int> &count, std::vector<T> &out,
+                                 std::vector<int> &got)
+{
+  by_destination(dest, index, count);
+  send.resize(items.size());
+  for (size_t j = 0; j < items.size(); j++) send[j] = items[index[j]];
+  alltoallv(send, count, out, got);
 }
 
 /* the clusters this rank solves: their fibers in the order of first tags,

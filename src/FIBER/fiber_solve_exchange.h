@@ -146,6 +146,9 @@ class FiberSolveExchange : protected Pointers {
   template <class T> void allgather(const std::vector<T> &in, std::vector<T> &out);
   template <class T>
   void alltoallv(const std::vector<T> &in, const std::vector<int> &count, std::vector<T> &out, std::vector<int> &got);
+  template <class T>
+  void send_to(const std::vector<T> &items, const std::vector<int> &dest, std::vector<T> &send, std::vector<int> &index,
+               std::vector<int> &count, std::vector<T> &out, std::vector<int> &got);
 };
 
 }    // namespace LAMMPS_NS

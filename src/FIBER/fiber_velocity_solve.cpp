@@ -271,16 +271,18 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
   return true;
 }
 
+bool VelocitySolve::kept_before(const KeptContact &u, const KeptContact &v)
+{
+  return std::tie(u.tag_a, u.tag_b, u.image[0], u.image[1], u.image[2]) <
+      std::tie(v.tag_a, v.tag_b, v.image[0], v.image[1], v.image[2]);
+}
+
 const ContactState *VelocitySolve::kept_state_of(const ClusterContact &c) const
 {
   if (c.tag_a == 0 && c.tag_b == 0) return nullptr;    // no identity: a cold start
   const KeptContact key{c.tag_a, c.tag_b, {c.image[0], c.image[1], c.image[2]}, -1};
-  auto less = [](const KeptContact &u, const KeptContact &v) {
-    return std::tie(u.tag_a, u.tag_b, u.image[0], u.image[1], u.image[2]) <
-        std::tie(v.tag_a, v.tag_b, v.image[0], v.image[1], v.image[2]);
-  };
-  const auto it = std::lower_bound(kept_contacts.begin(), kept_contacts.end(), key, less);
-  if (it == kept_contacts.end() || less(key, *it)) return nullptr;
+  const auto it = std::lower_bound(kept_contacts.begin(), kept_contacts.end(), key, kept_before);
+  if (it == kept_contacts.end() || kept_before(key, *it)) return nullptr;
   return &kept_states[it->index];
 }
 
@@ -330,10 +332,7 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
       const ClusterContact &c = contacts[q];
       kept_contacts[q] = {c.tag_a, c.tag_b, {c.image[0], c.image[1], c.image[2]}, static_cast<int>(q)};
     }
-    std::sort(kept_contacts.begin(), kept_contacts.end(), [](const KeptContact &u, const KeptContact &v) {
-      return std::tie(u.tag_a, u.tag_b, u.image[0], u.image[1], u.image[2]) <
-          std::tie(v.tag_a, v.tag_b, v.image[0], v.image[1], v.image[2]);
-    });
+    std::sort(kept_contacts.begin(), kept_contacts.end(), kept_before);
     kept_layout = layout;
     kept_hinges = hinges;
     kept_dt = dt;

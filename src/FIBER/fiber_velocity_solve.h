@@ -94,6 +94,7 @@ class VelocitySolve {
     int index;
   };
   std::vector<KeptContact> kept_contacts;
+  static bool kept_before(const KeptContact &u, const KeptContact &v);    // order by identity
   const ContactState *kept_state_of(const ClusterContact &c) const;
   SolveStats st;
 

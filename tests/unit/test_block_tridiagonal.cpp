@@ -138,6 +138,21 @@ std::vector<ChainLink> bent_chain(double e)
 }
 }    // namespace
 
+namespace {
+// what ChainSolver keeps of a 5-segment chain between solve and refine
+struct KeptChain {
+  std::vector<TridiagonalFactor<6>> f6 = std::vector<TridiagonalFactor<6>>(4);
+  std::vector<BlockVec<6>> l6 = std::vector<BlockVec<6>>(4);
+  std::vector<TridiagonalFactor<3>> f3 = std::vector<TridiagonalFactor<3>>(4);
+  std::vector<BlockVec<3>> l3 = std::vector<BlockVec<3>>(4);
+  Eigen::Quaterniond q_mid;
+  ChainKeep keep{f3.data(), l3.data(), f6.data(), l6.data(), &q_mid};
+  KeptChain() = default;
+  KeptChain(const KeptChain &) = delete;    // keep points into this object
+  KeptChain &operator=(const KeptChain &) = delete;
+};
+}    // namespace
+
 TEST(ChainSolver, RefinementFromAKeptFactorIsSecondOrder)
 {
   // heun's predictor solves at y* = y_n + O(dt) with the factor of y_n and one
@@ -150,12 +165,8 @@ TEST(ChainSolver, RefinementFromAKeptFactorIsSecondOrder)
     double err[3], lag[3];
     int i = 0;
     for (const double e : {4e-3, 2e-3, 1e-3}) {
-      std::vector<TridiagonalFactor<6>> f6(4);
-      std::vector<BlockVec<6>> l6(4);
-      std::vector<TridiagonalFactor<3>> f3(4);
-      std::vector<BlockVec<3>> l3(4);
-      Eigen::Quaterniond q_mid;
-      const ChainKeep keep{f3.data(), l3.data(), f6.data(), l6.data(), &q_mid};
+      KeptChain kept;
+      const ChainKeep &keep = kept.keep;
       ChainSolver solver;
       ChainDiagnostics d;
       std::vector<Eigen::Vector3d> Fc(5), Tc(5), Fr(5), Tr(5), Fe(5), Te(5);
@@ -200,12 +211,8 @@ TEST(ChainSolver, RefinementIsExactForARigidRotationOfTheChain)
     L.T = R * L.T;
   }
   for (const HingeMode mode : {HingeMode::Implicit, HingeMode::Explicit}) {
-    std::vector<TridiagonalFactor<6>> f6(4);
-    std::vector<BlockVec<6>> l6(4);
-    std::vector<TridiagonalFactor<3>> f3(4);
-    std::vector<BlockVec<3>> l3(4);
-    Eigen::Quaterniond q_mid;
-    const ChainKeep keep{f3.data(), l3.data(), f6.data(), l6.data(), &q_mid};
+    KeptChain kept;
+    const ChainKeep &keep = kept.keep;
     ChainSolver solver;
     ChainDiagnostics d;
     std::vector<Eigen::Vector3d> Fc(5), Tc(5), Fr(5), Tr(5), Fe(5), Te(5);
