@@ -146,8 +146,12 @@ def time_average(t, x, window_from=1.0 / 3.0, detect=None):
 def merge_parts(parts):
     """Join the sample tables (2-D arrays, column 0 the step) of the parts of a
     run continued from restart files: a part that starts at step s replaces
-    every row of the earlier parts at steps >= s (those were written after
-    the restart it continues from, or are its first sample again)."""
+    every row of the earlier parts at steps > s (those were written after the
+    restart it continues from). Its first row, at step s itself, is kept only
+    when the earlier parts lack step s: the earlier row was sampled during
+    the step that wrote the restart, as in an uninterrupted run, while the
+    continued part samples step s again from its set-up, which under a
+    multi-stage integrator (heun) is not the same evaluation."""
     out = None
     for p in parts:
         p = np.asarray(p, dtype=float)
@@ -156,8 +160,12 @@ def merge_parts(parts):
         p = p.reshape(len(p), -1)
         if out is None:
             out = p
+            continue
+        s = p[0, 0]
+        if np.any(out[:, 0] == s):
+            out = np.vstack([out[out[:, 0] <= s], p[p[:, 0] > s]])
         else:
-            out = np.vstack([out[out[:, 0] < p[0, 0]], p])
+            out = np.vstack([out[out[:, 0] < s], p])
     if out is None:
         return np.empty((0, 0))
     return out

@@ -237,9 +237,15 @@ def test_merge_parts():
     b = np.array([[20, 30.0], [30, 40.0], [40, 50.0]])      # restarted from step 20
     c = np.array([[40, 500.0], [50, 600.0]])
     m = analysis.merge_parts([a, b, c])
-    check("merge_parts: later parts replace the rows after their restart step",
-          m[:, 0].tolist() == [0, 10, 20, 30, 40, 50] and m[:, 1].tolist() == [1, 2, 30, 40, 500, 600],
+    check("merge_parts: later parts replace the rows after their restart step and keep the "
+          "sample the earlier part took at it",
+          m[:, 0].tolist() == [0, 10, 20, 30, 40, 50] and m[:, 1].tolist() == [1, 2, 3, 40, 50, 600],
           str(m.tolist()))
+    e = np.array([[20, 300.0], [30, 400.0], [40, 500.0]])    # restarted from step 20,
+    m = analysis.merge_parts([a[:2], e])                     # whose sample is lost
+    check("merge_parts: a continued part's first row fills its restart step when the earlier "
+          "parts lack it", m[:, 0].tolist() == [0, 10, 20, 30, 40]
+          and m[:, 1].tolist() == [1, 2, 300, 400, 500], str(m.tolist()))
 
 
 # ---------------------------------------------------------------------------

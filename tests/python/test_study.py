@@ -83,32 +83,18 @@ def test_resume_continues_an_interrupted_study():
     same_steps = sa.shape == sb.shape and np.array_equal(sa[:, 0], sb[:, 0])
     check("resumed and uninterrupted runs have the same samples", same_steps, f"{sa.shape} {sb.shape}")
     if same_steps:
-        # the trajectory continues bitwise from the restart file; only a
-        # sample at a checkpoint step differs, because there it comes from
-        # the set-up solve of the continued part instead of the last stage of
-        # the step (heun), by ~1e-6 relative
-        # the trajectory continues bitwise from the restart file; a sample at
-        # a checkpoint step comes from the set-up solve of the continued part
-        # instead of the last stage of the step (heun): state quantities agree
-        # to ~1e-6 relative there, and max_joint_gap (the drift of the last
-        # step before its projection) is round-off, as no step was taken
-        ck = int(round(1.0 / 0.004))
-        on_ck = (sa[:, 0] % ck) == 0
-        exact = np.array_equal(sa[~on_ck], sb[~on_ck])
-        cols = [j for j, c in enumerate(SERIES_COLUMNS) if c != "max_joint_gap"]
-        x, y = sa[on_ck][:, cols], sb[on_ck][:, cols]
-        rel = np.max(np.abs(x - y) / np.maximum(np.abs(x), 1e-12))
-        check("samples between checkpoints are bitwise equal", exact)
-        check("samples at checkpoints agree to 1e-4 relative (all but the step's joint drift)",
-              rel < 1e-4, f"{rel:.1e}")
+        # the trajectory continues bitwise from the restart file, and at a
+        # restart step merge_parts keeps the sample of the step that wrote it
+        check("every sample of the resumed run is bitwise equal to the uninterrupted one",
+              np.array_equal(sa, sb),
+              f"max difference {np.max(np.abs(sa - sb)):.3e}" if sa.shape == sb.shape else "")
     ha, ra = read_csv(os.path.join(a, "fig6.csv"))
     hb, rb = read_csv(os.path.join(b, "fig6.csv"))
     check("the CSV header names the FIBER version, the strain and the window",
           any(h.startswith("FIBER ") for h in ha) and any("strain per point 5" in h for h in ha)
           and any("averages over strain" in h for h in ha), "\n".join(ha[:3]))
     ea, eb = float(ra[0]["eta_sp"]), float(rb[0]["eta_sp"])
-    check("eta_sp of the resumed study equals the uninterrupted one (1e-5)",
-          abs(ea - eb) <= 1e-5 * abs(ea), f"{ea} {eb}")
+    check("eta_sp of the resumed study equals the uninterrupted one", ea == eb, f"{ea} {eb}")
 
 
 if __name__ == "__main__":

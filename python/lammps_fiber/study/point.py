@@ -19,7 +19,8 @@ Outputs of part k: in.part<k>, log.part<k>, series.part<k>.dat (fix
 ave/time, scene.SERIES_COLUMNS), com.part<k>.dat (fiber centres, if
 sampled). An interrupted part leaves samples past its last checkpoint; the
 next part repeats those steps, and timeseries.merge_parts() keeps the
-repeated ones.
+repeated ones (and, at the restart step itself, the sample of the step that
+wrote the restart).
 """
 
 import json
