@@ -55,6 +55,7 @@ target_link_libraries(fiber_numerics PUBLIC Eigen3::Eigen)
 add_library(fiber SHARED
   src/FIBER/atom_vec_fiberseg.cpp
   src/FIBER/fix_fiber_inertialess.cpp
+  src/FIBER/fix_fiber_inertialess_substep.cpp
   src/FIBER/fix_fiber_joint.cpp
   src/FIBER/pair_fiber_friction.cpp
   src/FIBER/fiber_solve_exchange.cpp

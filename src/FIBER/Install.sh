@@ -26,7 +26,7 @@ action () {
 }
 
 for file in atom_vec_fiberseg.cpp atom_vec_fiberseg.h \
-            fix_fiber_inertialess.cpp fix_fiber_inertialess.h \
+            fix_fiber_inertialess.cpp fix_fiber_inertialess_substep.cpp fix_fiber_inertialess.h \
             compute_stress_slenderbody.cpp compute_stress_slenderbody.h \
             fiber_flow.cpp fiber_flow.h fiber_resistance.cpp fiber_resistance.h \
             fiber_quaternion.h fiber_segment_velocity.h; do

@@ -60,6 +60,9 @@ struct ClusterContact {
   // the step, c = 1/(a dt F_N), clamped at F_N + dF >= 0; 0: explicit (fn is
   // in the bodies' F, T and stays as it is)
   double compliance = 0.0;
+  // a of the normal force law F e^(-a h): a dh is the number of e-folds the
+  // force changes by when the gap changes by dh (the step control of 7.1)
+  double decay = 0.0;
   // who the contact is, to find it again in the next solve (the heun
   // predictor starts from the active set of the step's first solve): its
   // segments' atom IDs and the lattice image of b

@@ -18,6 +18,7 @@ struct ContactRecord {
   double mu_s, mu_k;              // 0 when the contact has no friction row
   double dx[3];                   // centre of b's image minus centre of a
   double compliance;              // 1/(a dt F_N) of the implicit normal row; 0: explicit
+  double decay;                   // a of the normal force law F e^(-a h)
 };
 
 }    // namespace FiberNumerics

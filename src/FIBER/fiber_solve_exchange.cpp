@@ -416,6 +416,7 @@ void FiberSolveExchange::add_contacts(VelocitySolve &solve, const FiberNumerics:
     C.mu_s = R.mu_s;
     C.mu_k = R.mu_k;
     C.compliance = R.compliance;
+    C.decay = R.decay;
     const FiberNumerics::LatticeImage n = FiberNumerics::nearest_image(
         domain->h_inv, domain->periodicity, solve.body(C.a).x + vec(R.dx) - solve.body(C.b).x);
     C.image_velocity = flow.Gamma * FiberNumerics::lattice_vector(domain->h, n);

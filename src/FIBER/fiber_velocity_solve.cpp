@@ -262,6 +262,7 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     if (C.mu_s > 0.0) (s.stick ? st.sticking : st.sliding)++;
     if (C.compliance > 0.0) st.implicit_normals++;
     st.gap_change = std::max(st.gap_change, std::fabs(s.hdot) * dt);
+    st.gap_efolds = std::max(st.gap_efolds, C.decay * std::fabs(s.hdot) * dt);
   }
   st.passes = std::max(st.passes, cresult.iterations);
   st.cluster_residual = std::max(st.cluster_residual, cresult.residual);

@@ -34,9 +34,10 @@ struct SolveStats {
   // contacts in the solve (7.5): sticking and sliding friction contacts,
   // active-set passes (largest over the clusters), largest residual,
   // clusters, bodies in the largest cluster, implicit normal rows, largest
-  // |dh/dt| dt over the contacts (the accuracy control of 7.1)
+  // |dh/dt| dt over the contacts (the accuracy control of 7.1) and largest
+  // a |dh/dt| dt, the e-folds of a contact's normal force per step
   int sticking = 0, sliding = 0, passes = 0, clusters = 0, largest_cluster = 0, implicit_normals = 0;
-  double cluster_residual = 0.0, gap_change = 0.0;
+  double cluster_residual = 0.0, gap_change = 0.0, gap_efolds = 0.0;
   double chain_seconds = 0.0, cluster_seconds = 0.0;    // wall time of the two kinds of solves
   bool ok = true;          // false: a system was not positive definite
   int failed_chain = -1;   // then: the chain (or the first chain of the cluster)

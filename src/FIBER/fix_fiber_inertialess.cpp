@@ -41,12 +41,12 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
     max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
-    lamda0(nullptr), nmax_lamda(0)
+    lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0)
 {
   double eta0 = -1.0;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
-                            "[predictor refine|solve]";
+                            "[predictor refine|solve] [substep no|<e-folds>]";
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -74,6 +74,15 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, fmt::format("Fix fiber/inertialess predictor {} is unknown; allowed: refine (heun's "
                                       "predictor refines the factorisation and the active set of the step's first "
                                       "solve, the default), solve (it solves again from scratch)", val));
+    } else if (key == "substep") {
+      if (strcmp(val, "no") == 0) substep_efolds = 0.0;
+      else {
+        substep_efolds = utils::numeric(FLERR, val, false, lmp);
+        if (!(substep_efolds > 0.0))
+          error->all(FLERR, fmt::format("Fix fiber/inertialess substep {} is not allowed; give no (whole steps "
+                                        "only, the default) or the largest change of a contact's normal force "
+                                        "per sub-step in e-folds (a dh), > 0, e.g. 2", val));
+      }
     } else if (key == "reneighbor") {
       if (strcmp(val, "flow") == 0) neigh_flow = true;
       else if (strcmp(val, "lammps") == 0) neigh_flow = false;
@@ -173,6 +182,7 @@ void FixFiberInertialess::init()
   pair = dynamic_cast<PairFiberFriction *>(force->pair_match("fiber/friction", 1, 0));
   exchange->connect(joint, pair);
   choose_scheme();
+  if (substep_efolds > 0.0) check_substep_forces();
   solve.hinges = joint && joint->hinges_implicit() ? FiberNumerics::HingeMode::Implicit
                                                    : FiberNumerics::HingeMode::Explicit;
   solve.mobility.forget();
@@ -359,6 +369,8 @@ void FixFiberInertialess::setup(int /*vflag*/)
   // file) left, so "run N; run N" equals "run 2N".
   solve_velocities(VelocitySolve::Stage::Full, false, false);
   times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
+  last_substeps = 1;
+  substepped = substep_stale = 0;
   exchange->wall[0] = exchange->wall[1] = 0.0;
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
@@ -390,6 +402,15 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   if (resolve_first) {
     solve_velocities(VelocitySolve::Stage::Full, false, false);
     resolve_first = 0;
+  }
+  last_substeps = 1;
+  if (substep_efolds > 0.0) {
+    const double efolds = global_efolds();
+    if (efolds > substep_efolds) {
+      substep(efolds);
+      check_reneighbor();
+      return;
+    }
   }
   if (scheme == HEUN) {
     heun_step();
@@ -443,7 +464,8 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
 ------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
-   Heun (explicit trapezoidal) step on the Lie group: predictor
+   Heun (explicit trapezoidal) step on the Lie group (a whole step, or a
+   sub-step that ends at the fraction t_end of the step): predictor
    y* = y_n + dt V_n, then y_(n+1) = y_n + dt/2 (V_n + V*), V* solved at y*
    with the forces and torques of the last force evaluation (other styles'
    forces are frozen over the step: 2nd order for flow, joints and hinges,
@@ -452,7 +474,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
    1 - a + a^2/2 per step, a = lambda dt/(1 + lambda dt): stable for any dt.
 ------------------------------------------------------------------------- */
 
-void FixFiberInertialess::heun_step()
+void FixFiberInertialess::heun_step(double t_end)
 {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **quat = AtomVecFiberSeg::quat_of(atom);
@@ -475,7 +497,8 @@ void FixFiberInertialess::heun_step()
     for (int k = 0; k < 4; k++) s0[9 + k] = quat[i][k];
     FiberNumerics::quat_advance(quat[i], omega[i], dtv);
   }
-  advance_box();
+  if (t_end < 1.0) set_box(t_end);    // a sub-step's end
+  else advance_box();
   comm->forward_comm();    // ghosts at the predicted state for the joint solve
   // the predictor's solve: fibers solved alone refine the factorisation of
   // the last full solve (ChainSolver::refine, second order)
@@ -536,6 +559,11 @@ void FixFiberInertialess::check_reneighbor()
     next_reneighbor = update->ntimestep;
     return;
   }
+  if (lists_outdated()) next_reneighbor = update->ntimestep;
+}
+
+bool FixFiberInertialess::lists_outdated()
+{
   double **x = atom->x;
   const double *h = domain->h, *lo = domain->boxlo;
   double dmax2 = 0.0;
@@ -557,7 +585,7 @@ void FixFiberInertialess::check_reneighbor()
   eig.computeDirect(G.transpose() * G, Eigen::EigenvaluesOnly);
   const double norm = std::sqrt(eig.eigenvalues().maxCoeff());
   const double skin = neighbor->skin, rc = neighbor->cutneighmax - skin;
-  if (norm * (rc + 2.0 * d) >= rc + skin) next_reneighbor = update->ntimestep;
+  return norm * (rc + 2.0 * d) >= rc + skin;
 }
 
 void FixFiberInertialess::advance_box()
@@ -611,10 +639,10 @@ double FixFiberInertialess::compute_vector(int n)
     const FiberNumerics::SolveStats &st = solve.stats();
     const double sums[4] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
                             static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals)};
-    const double maxs[4] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
-                            st.gap_change};
+    const double maxs[5] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
+                            st.gap_change, st.gap_efolds};
     MPI_Allreduce(sums, contact_sum, 4, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Allreduce(maxs, contact_max, 4, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(maxs, contact_max, 5, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
   switch (n + 1) {
@@ -629,7 +657,11 @@ double FixFiberInertialess::compute_vector(int n)
     case CLUSTERS: return contact_sum[2];
     case LARGEST_CLUSTER: return contact_max[2];
     case IMPLICIT_NORMALS: return contact_sum[3];
-    default: return contact_max[3];
+    case GAP_CHANGE: return contact_max[3];
+    case GAP_EFOLDS: return contact_max[4];
+    case SUBSTEPS: return last_substeps;
+    case SUBSTEPPED: return static_cast<double>(substepped);
+    default: return static_cast<double>(substep_stale);
   }
 }
 

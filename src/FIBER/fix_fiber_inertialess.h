@@ -42,7 +42,11 @@ class FixFiberInertialess : public Fix {
     LARGEST_CLUSTER,     // segments in the largest cluster
     IMPLICIT_NORMALS,    // contacts with an implicit normal row
     GAP_CHANGE,          // largest |n.(u_b - u_a)| dt over the contacts of the solve
-    NOUTPUT = GAP_CHANGE
+    GAP_EFOLDS,          // the same times a: e-folds of the contact's normal force per step
+    SUBSTEPS,            // sub-steps the last step took (1: a whole step)
+    SUBSTEPPED,          // steps of this run taken in sub-steps
+    SUBSTEP_STALE,       // ...of them, steps whose sub-steps passed the lists' half-skin bound
+    NOUTPUT = SUBSTEP_STALE
   };
 
   FixFiberInertialess(class LAMMPS *, int, char **);
@@ -105,8 +109,8 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals) and
-  // maxima (passes, residual, largest cluster, gap change)
-  double contact_sum[4], contact_max[4];
+  // maxima (passes, residual, largest cluster, gap change, gap e-folds)
+  double contact_sum[4], contact_max[5];
   double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;
   bigint max_stamp;
@@ -125,9 +129,27 @@ class FixFiberInertialess : public Fix {
   double **start;
   int nmax_start;
 
+  // sub-steps (keyword substep, fix_fiber_inertialess_substep.cpp): a step
+  // whose contacts would change their normal force by more than
+  // substep_efolds e-folds is taken in sub-steps, each with its own force
+  // evaluation and solve
+  double substep_efolds;    // 0: whole steps only
+  int last_substeps;        // sub-steps of the last step (1: a whole step)
+  bigint substepped;        // steps of this run taken in sub-steps
+  bigint substep_stale;     // ...whose sub-steps went past the lists' half-skin bound
+  double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
+  double global_efolds() const;
+  void substep(double efolds);
+  void substep_forces();
+  void check_substep_forces();
+  void box_state(double *b) const;
+  void set_box(double frac);
+  void euler_step(double t_end);
+
   void choose_scheme();
   void advance_box();
-  void heun_step();
+  void heun_step(double t_end = 1.0);
+  bool lists_outdated();
   void solve_velocities(FiberNumerics::VelocitySolve::Stage stage, bool project, bool shift_history);
   void check_segments();
 };

@@ -325,10 +325,11 @@ void PairFiberFriction::compute(int eflag, int vflag)
   const int inum = list->inum;
   const int *ilist = list->ilist, *numneigh = list->numneigh;
   int **firstneigh = list->firstneigh;
-  const double dt = update->dt;
+  const double dt = step_dt > 0.0 ? step_dt : update->dt;
   double ncontact = 0.0, fsum = 0.0;
   double W[6] = {0, 0, 0, 0, 0, 0};
   records.clear();
+  explicit_rate_max = 0.0;
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii], itype = type[i];
@@ -391,7 +392,9 @@ void PairFiberFriction::compute(int eflag, int vflag)
       const bool friction_row =
           mu_s[itype][jtype] > 0.0 && (friction_gap < 0.0 ? a * h < DEFAULT_AHF : h < friction_gap);
       if (recording && (friction_row || implicit_row))
-        record_contact(i, j, c, fn, friction_row, implicit_row ? 1.0 / (a * dt * fn) : 0.0);
+        record_contact(i, j, c, fn, a, friction_row, implicit_row ? 1.0 / (a * dt * fn) : 0.0);
+      else
+        explicit_rate_max = std::max(explicit_rate_max, rate_dt / dt);
       // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, Fi[0], Fi[1], Fi[2], rij[0], rij[1], rij[2]);
     }
@@ -441,7 +444,7 @@ double PairFiberFriction::normal_force(int itype, int jtype, double l, double b,
    velocity solve: friction acts at the gap midpoint (MODEL.md 2.6), levers
    from the centres of i and of j; compliance > 0: implicit normal row */
 
-void PairFiberFriction::record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn,
+void PairFiberFriction::record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn, double a,
                                        bool friction_row, double compliance)
 {
   const Eigen::Map<const Eigen::Vector3d> ri(atom->x[i]), rj(atom->x[j]);
@@ -462,6 +465,7 @@ void PairFiberFriction::record_contact(int i, int j, const FiberNumerics::Segmen
   R.mu_s = friction_row ? mu_s[itype][jtype] : 0.0;
   R.mu_k = friction_row ? mu_k[itype][jtype] : 0.0;
   R.compliance = compliance;
+  R.decay = a;
   records.push_back(R);
 }
 

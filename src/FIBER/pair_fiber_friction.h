@@ -45,6 +45,14 @@ class PairFiberFriction : public Pair {
   bool records_contacts() const { return recording; }
   const std::vector<FiberNumerics::ContactRecord> &contact_records() const { return records; }
   bool normal_is_implicit() const { return normal_implicit != 0; }
+  // the time step the contacts' stiffness and implicit rows are set up for:
+  // a sub-step of fix fiber/inertialess while it takes them, else (0) the
+  // run's timestep
+  void set_step(double dt) { step_dt = dt; }
+  // largest gap relaxation rate a F_N m (1/time) of the last force
+  // evaluation over this rank's contacts outside the velocity solve: a
+  // bound of a |dh/dt| for each of them (fix fiber/inertialess substep)
+  double explicit_rate() const { return explicit_rate_max; }
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -67,6 +75,7 @@ class PairFiberFriction : public Pair {
   // for the stiffness estimate of contacts; valid if have_mobility
   FiberNumerics::MobilityModel mobility;
   bool have_mobility;
+  double step_dt = 0.0, explicit_rate_max = 0.0;
 
   // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
   // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and
@@ -82,8 +91,8 @@ class PairFiberFriction : public Pair {
   void allocate();
   void prepare_atoms();
   double normal_force(int itype, int jtype, double l, double b, double h, double &a) const;
-  void record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn, bool friction_row,
-                      double compliance);
+  void record_contact(int i, int j, const FiberNumerics::SegmentContact &c, double fn, double a,
+                      bool friction_row, double compliance);
   double gap_cutoff(int i, int j) const;
   double relative_normal_mobility(int i, int j, const Eigen::Vector3d &pi, const Eigen::Vector3d &pj,
                                   double si, double tj, const Eigen::Vector3d &n);

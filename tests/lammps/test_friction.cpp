@@ -518,3 +518,53 @@ TEST(Friction, RestartKeepsThePairSettings)
   for (int tag : {1, 2})
     for (int k = 0; k < 3; k++) EXPECT_NEAR(A.lmp->atom->v[A.local(tag)][k], B.lmp->atom->v[B.local(tag)][k], 1e-14);
 }
+
+TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
+{
+  // the two fibers of TwoFibersShearedIntoContact (a = 200/b: a stiff
+  // contact law), sheared over strain 8. Apart, they move with the flow and
+  // keep their orientation along the vorticity axis, which every dt gets
+  // exactly: the whole error against a small-step reference (dt 0.0005) is
+  // that of the contact. With 'substep 0.2' the steps of dt 0.016 whose
+  // contact forces would change by more than 0.2 e-folds are taken in
+  // sub-steps. Measured (largest position error): whole steps dt 0.016
+  // 1.1e-4, dt 0.004 2.5e-5; substep 0.4 / 0.2 / 0.1 at dt 0.016: 2.9e-5 /
+  // 2.3e-5 / 1.9e-5. The test asks for half the whole-step error at most,
+  // with sub-steps only in the steps of the contact (about 50 of 500).
+  const double b = 0.1, dz = 1.5 * b;
+  const Eigen::Quaterniond qy = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+  write_fibers(tmp("substep.data"), 30.0, {{5, 1.0, b, 0.0, 0.0, qy, {15.6, 15, 15 - 0.5 * dz}},
+                                           {5, 1.0, b, 0.0, 0.0, qy, {15.0, 15, 15 + 0.5 * dz}}});
+  struct Run {
+    std::vector<double> x;
+    double substepped = 0, steps = 0;
+  };
+  const auto run = [&](double dt, const std::string &substep) {
+    Lammps L;
+    L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp("substep.data") +
+           "\nbond_coeff *\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\n"
+           "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 200 20\ntimestep " +
+           std::to_string(dt) + "\nfix flow all deform 1 xz erate 1.0 remap v\n"
+           "fix move all fiber/inertialess eta0 1.0 substep " + substep + "\nfix joint all fiber/joint kappa 250\n"
+           "run " + std::to_string(static_cast<int>(std::lround(8.0 / dt))));
+    Run r;
+    for (int tag = 1; tag <= 10; tag++)
+      for (int k = 0; k < 3; k++) r.x.push_back(L.lmp->atom->x[L.local(tag)][k]);
+    r.substepped = L.fix("move")->compute_vector(14);
+    r.steps = static_cast<double>(L.lmp->update->ntimestep);
+    return r;
+  };
+  const auto error = [](const Run &a, const Run &ref) {
+    double e = 0.0;
+    for (size_t k = 0; k < a.x.size(); k++) e = std::max(e, std::fabs(a.x[k] - ref.x[k]));
+    return e;
+  };
+  const Run ref = run(0.0005, "no"), coarse = run(0.016, "no"), sub = run(0.016, "0.2");
+  const double e_coarse = error(coarse, ref), e_sub = error(sub, ref);
+  std::printf("[ substep ] largest position error: dt 0.016 %.3e, dt 0.016 substep 0.2 %.3e (%g of %g steps "
+              "sub-stepped)\n", e_coarse, e_sub, sub.substepped, sub.steps);
+  EXPECT_EQ(coarse.substepped, 0.0);
+  EXPECT_GT(sub.substepped, 0.0);
+  EXPECT_LT(sub.substepped, 0.25 * sub.steps);    // the contact only
+  EXPECT_LT(e_sub, 0.5 * e_coarse);
+}

@@ -98,6 +98,14 @@ CASES += [
     ("contact/atom arguments", None, "compute c all fiber/contact/atom 3\n", "takes no arguments"),
     ("scaled law without shear", None, PAIR + "pair_coeff * * scaled 900 20\n" + FIX + "run 0\n",
      "the box is not deforming"),
+    ("substep 0", None, "fix move all fiber/inertialess eta0 1 substep 0\n", "substep 0 is not allowed"),
+    ("substep word", None, "fix move all fiber/inertialess eta0 1 substep yes\n", "Expected floating point"),
+    ("substep with ab2", None, PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme ab2 "
+     "substep 2\nrun 0\n", "substep needs scheme heun or euler"),
+    ("substep without the pair", None, "fix move all fiber/inertialess eta0 1 scheme heun substep 2\nrun 0\n",
+     "use pair_style fiber/friction alone"),
+    ("substep with a force fix", None, PAIR + "pair_coeff * * 1 20 5\nfix push all addforce 1 0 0\n"
+     "fix move all fiber/inertialess eta0 1 scheme heun substep 2\nrun 0\n", "fix push (addforce) adds forces"),
 ]
 
 WRONG_STYLE = [

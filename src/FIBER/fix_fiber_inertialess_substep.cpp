@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: GPL-2.0-only
+// fix fiber/inertialess: sub-steps of a step (keyword substep). The accuracy
+// control of MODEL.md 7.1 asks that a contact's gap change little against
+// the decay length 1/a of its normal force within a step. In a frictional
+// floc a contact that starts to slide can release the floc's stored forces:
+// its segments then move a radius in one step, far past where the
+// linearised (implicit) normal force holds, and the next force evaluation
+// finds the segments overlapping. A step whose velocities would change a
+// contact's normal force by more than substep_efolds e-folds (a |dh/dt| dt)
+// is therefore taken in sub-steps h, planned from the whole step's solve so
+// that a |dh/dt| h stays at substep_efolds and shortened when a sub-step's
+// solve finds the contacts moving faster; each sub-step has its own force
+// evaluation, solve and joint projection. The box moves linearly between its
+// states at the start and the end of the step.
+
+#include "fix_fiber_inertialess.h"
+
+#include "atom.h"
+#include "atom_vec_fiberseg.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fiber_quaternion.h"
+#include "fmt/format.h"
+#include "force.h"
+#include "fix.h"
+#include "modify.h"
+#include "pair_fiber_friction.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+// more would be a step 1000 times too long for the contacts: stop and say so
+constexpr int MAX_SUBSTEPS = 1000;
+}    // namespace
+
+/* a sub-step evaluates the forces again: they must all come from pair
+   fiber/friction (the scheme must take unequal steps) */
+
+void FixFiberInertialess::check_substep_forces()
+{
+  const std::string what = "Fix fiber/inertialess substep evaluates the forces again in each sub-step and supports "
+                           "pair fiber/friction as their only source: ";
+  if (scheme == AB2)
+    error->all(FLERR, "Fix fiber/inertialess substep needs scheme heun or euler: the AB2 history assumes equal "
+                      "steps (give scheme heun)");
+  if (!pair || force->pair != pair)
+    error->all(FLERR, what + "use pair_style fiber/friction alone (not hybrid, not another pair style)");
+  const auto is_zero = [](const char *style) { return style && strcmp(style, "zero") == 0; };
+  if ((force->bond && !is_zero(force->bond_style)) || (force->angle && !is_zero(force->angle_style)) ||
+      (force->dihedral && !is_zero(force->dihedral_style)) || (force->improper && !is_zero(force->improper_style)) ||
+      force->kspace)
+    error->all(FLERR, what + "bond, angle, dihedral and improper styles must be zero, and no kspace style");
+  for (int j = 0; j < modify->nfix; j++)
+    if (modify->fmask[j] & (POST_FORCE | PRE_FORCE))
+      error->all(FLERR, what + fmt::format("fix {} ({}) adds forces; unfix it or give substep no",
+                                           modify->fix[j]->id, modify->fix[j]->style));
+}
+
+/* e-folds per step dtv of the contacts' normal forces over all ranks: a
+   |dh/dt| dtv of the contacts in the last solve, and for the contacts
+   outside it the bound a F_N m dtv (their gap relaxation rate times dtv)
+   of the last force evaluation */
+
+double FixFiberInertialess::global_efolds() const
+{
+  const double mine = std::max(solve.stats().gap_efolds, pair ? pair->explicit_rate() * dtv : 0.0);
+  double all;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  return all;
+}
+
+/* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its start */
+
+void FixFiberInertialess::substep(double efolds)
+{
+  const double dt = update->dt;
+  box_state(box_start);
+  advance_box();
+  box_state(box_end);
+  set_box(0.0);
+  double rate = efolds / dt;    // e-folds per unit time of the latest solve
+  double t = 0.0;               // fraction of the step done
+  int m = 0;
+  // sub-steps still to take: the plan of the step's start, shortened (never
+  // lengthened) by a later solve that finds the contacts moving faster. A
+  // sub-step's solve can find them slower than the whole step's solve did
+  // (the implicit normal rows of a long step overshoot): the plan still
+  // holds, so that an event that starts within the step is resolved
+  double planned = 0.0;
+  while (t < 1.0) {
+    if (++m > MAX_SUBSTEPS)
+      error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} would need more than {} sub-steps to keep the "
+                                    "change of a contact's normal force below {} e-folds per sub-step (a contact "
+                                    "gap closes at {:.4g} decay lengths per unit time); reduce the timestep",
+                                    update->ntimestep, MAX_SUBSTEPS, substep_efolds, rate));
+    const double left = (1.0 - t) * dt;
+    const double parts = std::max({1.0, planned, std::ceil(rate * left / substep_efolds)});
+    planned = parts - 1.0;
+    const double h = left / parts;
+    dtv = h;
+    pair->set_step(h);
+    substep_forces();
+    solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, true, false);
+    rate = global_efolds() / h;
+    const double t_end = parts > 1.0 ? t + h / dt : 1.0;
+    if (scheme == HEUN) heun_step(t_end);
+    else euler_step(t_end);
+    t = t_end;
+    // the lists are rebuilt between steps only: past LAMMPS's half-skin
+    // bound, a pair that came from beyond the skin could be missing from
+    // the rest of the step's force evaluations
+    if (t < 1.0 && neigh_flow && lamda0 && lists_outdated()) {
+      substep_stale++;
+      if (substep_stale == 1 && comm->me == 0)
+        error->warning(FLERR, fmt::format("Fix {} (fiber/inertialess): the sub-steps of step {} moved segments past "
+                                          "the neighbor lists' half-skin bound within the step (lists are rebuilt "
+                                          "between steps); f_{}[16] counts such steps (raise the skin if it grows)",
+                                          id, update->ntimestep, id));
+    }
+  }
+  pair->set_step(0.0);
+  dtv = dt;
+  last_substeps = m;
+  substepped++;
+}
+
+/* forces and torques at a sub-step's start: pair fiber/friction, the only
+   force style (init checks), evaluated again */
+
+void FixFiberInertialess::substep_forces()
+{
+  double **f = atom->f, **torque = atom->torque;
+  comm->forward_comm();
+  const int nclear = force->newton ? atom->nlocal + atom->nghost : atom->nlocal;
+  for (int i = 0; i < nclear; i++)
+    for (int k = 0; k < 3; k++) f[i][k] = torque[i][k] = 0.0;
+  pair->compute(0, 0);
+  if (force->newton) comm->reverse_comm();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixFiberInertialess::box_state(double *b) const
+{
+  for (int k = 0; k < 3; k++) {
+    b[k] = domain->boxlo[k];
+    b[3 + k] = domain->boxhi[k];
+  }
+  b[6] = domain->xy;
+  b[7] = domain->xz;
+  b[8] = domain->yz;
+}
+
+/* the box at the fraction frac of the step, between box_start and box_end */
+
+void FixFiberInertialess::set_box(double frac)
+{
+  if (!deform) return;
+  double b[9];
+  for (int k = 0; k < 9; k++) b[k] = box_start[k] + frac * (box_end[k] - box_start[k]);
+  for (int k = 0; k < 3; k++) {
+    domain->boxlo[k] = b[k];
+    domain->boxhi[k] = b[3 + k];
+  }
+  domain->xy = b[6];
+  domain->xz = b[7];
+  domain->yz = b[8];
+  domain->set_global_box();
+  domain->set_local_box();
+}
+
+/* an explicit Euler (sub-)step that ends at the fraction t_end of the step */
+
+void FixFiberInertialess::euler_step(double t_end)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
+    FiberNumerics::quat_advance(quat[i], omega[i], dtv);
+  }
+  if (t_end < 1.0) set_box(t_end);
+  else advance_box();
+}
