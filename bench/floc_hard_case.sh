@@ -3,8 +3,9 @@
 # The frictional floc hard case: helices (N_seg 5, r_p 75, theta_eq 0.8,
 # phi_eq 0.7, nL^3 20, zeta 2 = 160 fibers, S_eff 0.05) at dt gdot 0.004,
 # normal implicit, heun, run to a given strain with and without sub-steps.
-# Prints per case: strain reached (or the ERROR that ended the run), largest
-# joint gap over the run (every 10th step), sub-stepped steps, wall time.
+# Prints per case: strain reached, largest joint gap over the run (before
+# the step's projection, every 10th step), sub-stepped steps, wall time, and
+# the ERROR that ended the run if one did.
 #
 #   bash bench/floc_hard_case.sh <build dir> <strain> "<mu_s> <substep>" ...
 #   e.g. bash bench/floc_hard_case.sh build 200 "20 2" "20 no" "100 2"
@@ -34,15 +35,15 @@ thermo_modify   norm no lost error
 thermo          10
 run             ${n}
 IN
-printf "%-6s %-8s %-40s %-12s %-14s %-8s\n" mu_s substep "strain reached" "max gap/l" "sub-stepped" "wall s"
+printf "%-6s %-8s %-8s %-10s %-12s %-8s %s\n" mu_s substep strain "max gap/l" "sub-stepped" "wall s" "ended by"
 for case in "$@"; do
   set -- $case
   log=log.mu$1_sub$2
   t0=$(date +%s.%N)
   "$build/lmp_fiber" -in in.hard -var mu "$1" -var sub "$2" -var strain "$strain" -log "$log" > /dev/null 2>&1
   t1=$(date +%s.%N)
-  err=$(grep -m1 "^ERROR" "$log" | cut -c1-120)
+  err=$(grep -m1 "ERROR" "$log" | cut -c1-100)
   last=$(awk '$1 ~ /^[0-9]+$/ && NF == 6 {s = $1; if ($3 > g) g = $3; sub_ = $5} END {printf "%g %g %d", s * 0.004, g, sub_}' "$log")
   set -- $1 $2 $last
-  printf "%-6s %-8s %-40s %-12.3g %-14s %-8.0f\n" "$1" "$2" "${err:-$3}" "$4" "$5" "$(echo "$t1 - $t0" | bc)"
+  printf "%-6s %-8s %-8s %-10.3g %-12s %-8.0f %s\n" "$1" "$2" "$3" "$4" "$5" "$(echo "$t1 - $t0" | bc)" "${err:-the end of the run}"
 done
