@@ -379,7 +379,10 @@ void PairFiberFriction::compute(int eflag, int vflag)
       fsum += share * fn;
       // relaxation rate of the gap times dt (MODEL.md 7.1): an explicit step
       // needs rate * dt < 2 (euler, heun), < 1 (ab2)
-      const double rate_dt = have_mobility ? a * fn * relative_normal_mobility(i, j, pi, pj, c.s, c.t, c.n) * dt : 0.0;
+      // (over the run's timestep: in the sub-steps of fix fiber/inertialess
+      // the contacts keep the rows of a whole step, set up for the sub-step)
+      const double rate = have_mobility ? a * fn * relative_normal_mobility(i, j, pi, pj, c.s, c.t, c.n) : 0.0;
+      const double rate_dt = rate * update->dt;
       fcontact[i][3] += 1.0;
       fcontact[i][4] = std::max(fcontact[i][4], rate_dt);
       if (both) {
@@ -394,7 +397,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
       if (recording && (friction_row || implicit_row))
         record_contact(i, j, c, fn, a, friction_row, implicit_row ? 1.0 / (a * dt * fn) : 0.0);
       else
-        explicit_rate_max = std::max(explicit_rate_max, rate_dt / dt);
+        explicit_rate_max = std::max(explicit_rate_max, rate);
       // virial (x_i - x_j) F_i with the segment centres, as for rigid bodies
       if (evflag) ev_tally_xyz(i, j, nlocal, newton_pair, 0.0, 0.0, Fi[0], Fi[1], Fi[2], rij[0], rij[1], rij[2]);
     }

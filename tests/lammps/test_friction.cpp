@@ -528,9 +528,14 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
   // that of the contact. With 'substep 0.2' the steps of dt 0.016 whose
   // contact forces would change by more than 0.2 e-folds are taken in
   // sub-steps. Measured (largest position error): whole steps dt 0.016
-  // 1.1e-4, dt 0.004 2.5e-5; substep 0.4 / 0.2 / 0.1 at dt 0.016: 2.9e-5 /
-  // 2.3e-5 / 1.9e-5. The test asks for half the whole-step error at most,
-  // with sub-steps only in the steps of the contact (about 50 of 500).
+  // 1.1e-4, dt 0.004 2.5e-5; substep 1 (and 2): no step sub-stepped;
+  // 0.4 / 0.2 / 0.1 / 0.05 / 0.025 / 0.0125 / 0.005: 3.9 / 3.0 / 4.0 / 1.0 /
+  // 0.9 / 3.7 / 6.5e-5. Sub-steps bound the change of the contact force
+  // per step; the rest of the error (the fiber riding over the other, a
+  // geometric error of the steps whose forces change little) is the time
+  // step's, so the error does not fall further with e. The test asks for
+  // half the whole-step error at e = 0.2, with sub-steps only in the steps
+  // of the contact (about 50 of 500).
   const double b = 0.1, dz = 1.5 * b;
   const Eigen::Quaterniond qy = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
   write_fibers(tmp("substep.data"), 30.0, {{5, 1.0, b, 0.0, 0.0, qy, {15.6, 15, 15 - 0.5 * dz}},
