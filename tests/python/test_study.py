@@ -97,5 +97,25 @@ def test_resume_continues_an_interrupted_study():
     check("eta_sp of the resumed study equals the uninterrupted one", ea == eb, f"{ea} {eb}")
 
 
+@test
+def test_substep_reaches_the_input_and_the_header():
+    out = os.path.join(TMP, "substep")
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
+               "--out", out])
+    check("a study with --substep 2 runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
+    with open(os.path.join(out, "fig6", "u_mu5_s1", "in.part0")) as f:
+        text = f.read()
+    check("the point's fix fiber/inertialess has substep 2",
+          "fix             move all fiber/inertialess eta0 1.0 substep 2\n" in text)
+    head, _ = read_csv(os.path.join(out, "fig6.csv"))
+    check("the CSV header names the sub-steps", any("fix fiber/inertialess substep 2" in h for h in head),
+          "\n".join(head))
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--out", out, "--resume"])
+    check("--resume without --substep refuses the sub-stepped point (exit 2)",
+          r.returncode == 2 and "different run" in r.stderr, r.stderr[-300:])
+    r = study(["fig6", "--quick", "--substep", "0"])
+    check("--substep 0 is refused (exit 2)", r.returncode == 2 and "--substep" in r.stderr, r.stderr[-300:])
+
+
 if __name__ == "__main__":
     sys.exit(main())

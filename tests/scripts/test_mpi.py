@@ -110,6 +110,14 @@ dump_modify d sort id format float %.17g
 run 200
 """
 
+# the same floc with sub-steps at a low threshold (0.5 e-folds), so that
+# steps of the 200 are sub-stepped: the decision and every sub-step's force
+# evaluation, solve and box are global, the sub-stepped count (f_move[15])
+# is in the compared output
+FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
+                            "fix move all fiber/inertialess eta0 1.0 substep 0.5\n").replace(
+    "f_move[10] file stress.txt", "f_move[10] f_move[15] file stress.txt")
+
 
 def write_fibers(path, nl3=3):
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
@@ -217,6 +225,12 @@ def main():
             res.check(largest > 400 and min(r[5] for r in sig) > 100,
                       "floc on %d ranks: one cluster of more than half the 800 segments, > 100 sticking contacts" % np,
                       "largest cluster %g, sticking %g" % (largest, min(r[5] for r in sig)))
+        out = run_scene(res, base, "floc-substep", FLOC_SUBSTEP,
+                        lambda d: os.symlink(os.path.join(floc_dir, "floc.restart"), os.path.join(d, "floc.restart")))
+        compare(res, "floc-substep", out, 20.0)
+        for np, (traj, sig) in sorted(out.items()):
+            res.check(sig[-1][8] > 0, "floc-substep on %d ranks: steps were sub-stepped" % np,
+                      "%g sub-stepped steps" % sig[-1][8])
     res.finish()
 
 

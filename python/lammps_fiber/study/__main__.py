@@ -51,6 +51,10 @@ def _parser():
                     help="which contacts have friction rows: 'loaded' (a h < 5, the pair style's "
                          "default) or 'gap' (friction out to the gap cutoff h_c = b); fig4 and "
                          "fig6 only; 'gap' writes FIG_friction_gap.*")
+    ap.add_argument("--substep", type=float, metavar="E",
+                    help="take the steps in which a contact's normal force would change by more than E "
+                         "e-folds in sub-steps (fix fiber/inertialess substep; default: whole steps); "
+                         "2 keeps the helix flocs running at dt gdot 0.004 (bench/README.md)")
     ap.add_argument("--window-from", dest="window_from", type=float,
                     help="averaging window starts at this fraction of the strain at the earliest "
                          "(default 1/3, --quick 1/2; later if the steady state starts later)")
@@ -89,7 +93,9 @@ def main(argv=None):
     if exe and not os.path.isfile(exe):
         ap.error(f"--exe: {exe} not found; build it (cmake --build build) or give its path")
     study = get_study(a.fig)
-    opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction,
+    if a.substep is not None and not a.substep > 0:
+        ap.error(f"--substep {a.substep:g}: give e-folds > 0")
+    opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
                    jobs=a.jobs, out=a.out, resume=a.resume, overwrite=a.overwrite,
                    exe=os.path.abspath(exe) if exe else None, only=a.only,
                    window_from=a.window_from, checkpoint=a.checkpoint, plot=not a.no_plot,

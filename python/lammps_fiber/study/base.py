@@ -29,6 +29,7 @@ class Options:
     seeds: int = None             # None: the study's default
     dt: float = None              # None: DEFAULT_DT (suspensions)
     friction: str = "loaded"      # friction range, scene.FRICTION_RANGES
+    substep: float = None         # fix fiber/inertialess substep; None: whole steps
     jobs: int = 1
     out: str = None
     resume: bool = False
@@ -101,7 +102,7 @@ class Study:
     def suspension(self, opts, name, params, com=None, **scene):
         """A suspension point with this study's strain, dt and friction range.
         com: strain between samples of the fiber centres (default 1, quick 0.5)."""
-        sc = SuspensionScene(friction=opts.friction, **scene)
+        sc = SuspensionScene(friction=opts.friction, substep=opts.substep, **scene)
         if com is None:
             com = 0.5 if opts.quick else 1.0
         params = dict(params)

@@ -55,6 +55,7 @@ class SuspensionScene:
     mu_s: float = 0.0
     friction: str = "loaded"     # friction range, FRICTION_RANGES
     min_gap: float = 0.5         # smallest initial surface gap, in radii b
+    substep: float = None        # fix fiber/inertialess substep (e-folds); None: whole steps
     kind: str = field(default="suspension", init=False)
 
     def __post_init__(self):
@@ -65,6 +66,8 @@ class SuspensionScene:
                              f"{', '.join(FRICTION_RANGES)}")
         if self.nseg > 1 and self.seff is None:
             raise ValueError("jointed fibers need seff")
+        if self.substep is not None and not self.substep > 0:
+            raise ValueError(f"substep {self.substep!r} is not allowed; give e-folds > 0 or None")
 
     @property
     def length(self):
@@ -116,7 +119,8 @@ class SuspensionScene:
         lines += [f"pair_style      fiber/friction normal implicit{fr}",
                   f"pair_coeff      * * scaled 900 20 {self.mu_s:g} 0.0",
                   "fix             flow all deform 1 xz erate 1.0 remap v flip yes",
-                  "fix             move all fiber/inertialess eta0 1.0"]
+                  "fix             move all fiber/inertialess eta0 1.0"
+                  + (f" substep {self.substep:g}" if self.substep else "")]
         if self.nseg > 1:
             lines.append(f"fix             joint all fiber/joint seff {self.seff:g}")
             dtheta, jgap = "f_joint[1]", "f_joint[3]"
@@ -151,7 +155,8 @@ class SuspensionScene:
         stiff = "rigid" if self.seff is None else f"S_eff {self.seff:g}"
         return (f"N_seg {self.nseg}, r_p {self.rp:g}, theta_eq {self.theta:g}, phi_eq {self.phi:g}, "
                 f"{conc} ({self.n_fibers} fibers, zeta {self.zeta:g}), {stiff}, mu_s {self.mu_s:g}, "
-                f"friction {self.friction}, seed {self.seed}")
+                f"friction {self.friction}, seed {self.seed}"
+                + (f", substep {self.substep:g}" if self.substep else ""))
 
     def to_dict(self):
         d = asdict(self)
