@@ -53,7 +53,16 @@ CONTACTS = SCRIPT.replace("comm_modify cutoff 2.5\n", "special_bonds lj 0.0 1.0 
                           "compute cs all reduce sum c_ca[1]\ncompute cm all reduce max c_ca[5]\n").replace(
     "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8]",
     "fix out all ave/time 100 1 100 c_sig[1] c_sig[5] c_sig[7] c_sig[8] c_sig[13] c_P[1] c_cs c_cm").replace(
-    "run 3000", "run 1500")
+    "run 3000", "run 1500").replace("dump d all custom 3000", "dump d all custom 1500")    # compared at the end
+
+# the same contacts with newton_pair off (each pair of an owned and a ghost
+# segment computed on both sides, no reverse communication of forces): the
+# same run as with newton on, to round-off, over 1000 steps. (The forces are
+# summed in another order; over 1500 steps a pair at the gap cutoff, where
+# the force is 2e-9 F, is in on one side of the round-off and out on the
+# other, and the runs part at 1e-9.) Trajectories compared at step 1000
+CONTACTS_1000 = CONTACTS.replace("run 1500", "run 1000").replace("dump d all custom 1500", "dump d all custom 1000")
+CONTACTS_NEWTON_OFF = CONTACTS_1000.replace("atom_style fiberseg\n", "atom_style fiberseg\nnewton off on\n")
 
 
 # jointed fibers in frictional contact: clusters of fibers on several ranks,
@@ -181,6 +190,21 @@ def main():
     out = run_scene(res, base, "contacts", CONTACTS,
                     lambda d: write_rods(os.path.join(d, "rods.data"), 120, 8.0, 0.05, 1.0, seed=3))
     compare(res, "contacts", out, 8.0)
+    off = {}
+    for name, script, np in (("contacts-newton-on", CONTACTS_1000, 1), ("contacts-newton-off", CONTACTS_NEWTON_OFF, 1),
+                             ("contacts-newton-off", CONTACTS_NEWTON_OFF, 2)):
+        d = os.path.join(base, "%s_np%d" % (name, np))
+        os.makedirs(d)
+        write_rods(os.path.join(d, "rods.data"), 120, 8.0, 0.05, 1.0, seed=3)
+        rc, log = run_lmp(script, d, nprocs=np, timeout=600)
+        res.check(rc == 0, "%s: run on %d ranks" % (name, np), log[-2000:] if rc != 0 else "")
+        if rc == 0:
+            off[(name, np)] = (read_dump(os.path.join(d, "traj.dump")), read_stress(os.path.join(d, "stress.txt")))
+    if len(off) == 3:
+        ref = off[("contacts-newton-on", 1)]
+        for np in (1, 2):
+            compare(res, "contacts newton_pair off (%d ranks) against newton on" % np,
+                    {1: ref, 2: off[("contacts-newton-off", np)]}, 8.0)
     data = os.path.join(base, "fibers.data")
     write_fibers(data)
     for scheme, hinges in (("euler", "implicit"), ("ab2", "explicit")):
