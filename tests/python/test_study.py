@@ -113,6 +113,9 @@ def test_substep_reaches_the_input_and_the_header():
     r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--out", out, "--resume"])
     check("--resume without --substep refuses the sub-stepped point (exit 2)",
           r.returncode == 2 and "different run" in r.stderr, r.stderr[-300:])
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--strain", "1", "--out", os.path.join(TMP, "short")])
+    check("a strain too short for the steady-state detection is refused (exit 2, says how long)",
+          r.returncode == 2 and "--strain 2 or more" in r.stderr and "Traceback" not in r.stderr, r.stderr[-300:])
     r = study(["fig6", "--quick", "--substep", "0"])
     check("--substep 0 is refused (exit 2)", r.returncode == 2 and "--substep" in r.stderr, r.stderr[-300:])
 

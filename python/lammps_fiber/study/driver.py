@@ -224,6 +224,12 @@ def run_study(study, opts, progress=None):
     names = [p.name for p in points]
     if len(set(names)) != len(names):
         raise StudyError(f"{study.name}: point names are not unique")
+    for p in points:    # MSER-5 (timeseries.steady_state) needs 4 batches of 5 samples after the start
+        samples = int(p.nsteps * p.dt / p.sample + 1e-9) if p.scene.kind == "suspension" else None
+        if samples is not None and samples < 20:
+            raise StudyError(f"strain {p.nsteps * p.dt:g} gives {samples} samples of {p.name} (one every "
+                             f"{p.sample:g} strain); the steady-state detection needs at least 20: give "
+                             f"--strain {20 * p.sample:g} or more")
     base = os.path.join(out, tag)
     _prepare(points, base, opts)
     strains = sorted({p.nsteps * p.dt for p in points})
