@@ -26,13 +26,14 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(REPO, "python"))
 import lammps_fiber
-from lammps_fiber import analysis, build
+from lammps_fiber import analysis, build, render
 from lammps_fiber.run import add_exe_option, require, run_input
 
 import numpy as np
 
 NSEG, RP, HALFLEN = 5, 75.0, 1.0
 DATA, OUT, LOG, PNG = "data.suspension", "suspension.dat", "log.suspension", "suspension.png"
+SNAP, FIBERS_PNG = "suspension.dump", "suspension_fibers.png"
 COLS = ["step", "eta", "n1", "nc", "stick", "slide", "largest", "gap"]
 GAP_TOL = 1e-3       # joint drift of one step before its projection, in l
 
@@ -126,6 +127,7 @@ def main():
         L = lammps_fiber.lammps(cmdargs=["-log", LOG, "-screen", "none"] +
                                 sum((["-var", k, str(v)] for k, v in var.items()), []))
         L.file("in.suspension")
+        L.command(f"dump snap all custom {nparts * part} {SNAP} ${{snapcols}}")    # start and end
         for k in range(nparts):
             t0 = time.time()
             L.command(f"run {part}")
@@ -155,7 +157,13 @@ def main():
         checks.append((s["stick"].max() > 0, f"contacts stick (up to {s['stick'].max():.0f} at once)"))
     if not a.no_plot:
         plot(s, a, nfib)
-        print(f"\n  wrote {PNG}, {OUT}, {LOG}")
+        snap = render.read_snapshot(SNAP)
+        labels, sizes = render.clusters(snap)
+        fig = render.render(snap, color="fiber", size=(900, 750),
+                            title=f"strain {s['strain'][-1]:g}: the {nfib} fibers (a color each); the largest "
+                                  f"cluster of touching fibers (gap < b/4) holds {max(sizes)}")
+        fig.savefig(FIBERS_PNG)
+        print(f"\n  wrote {PNG}, {FIBERS_PNG} (the fibers at the end), {SNAP}, {OUT}, {LOG}")
     ok = all(c for c, _ in checks)
     for c, text in checks:
         print(f"  {'ok  ' if c else 'FAIL'} {text}")
