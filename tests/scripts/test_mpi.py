@@ -152,7 +152,7 @@ def read_stress(path):
         return [[float(c) for c in l.split()] for l in f if l.strip() and not l.startswith("#")]
 
 
-def compare(res, scene, out, box):
+def compare(res, scene, out, box, vs="1 vs {np} ranks"):
     if 1 not in out:
         return
     ref_traj, ref_sig = out[1]
@@ -162,11 +162,11 @@ def compare(res, scene, out, box):
         traj, sig = out[np]
         dmax = max(abs(a - b) for k in ref_traj for a, b in zip(ref_traj[k], traj[k]))
         res.check(set(traj) == set(ref_traj) and dmax < 1e-10 * box,
-                  "%s: trajectories 1 vs %d ranks" % (scene, np), "max diff %g" % dmax)
+                  "%s: trajectories %s" % (scene, vs.format(np=np)), "max diff %g" % dmax)
         smax = max(abs(a - b) / max(abs(a), 1e-300) for ra, rb in zip(ref_sig, sig) for a, b in zip(ra, rb))
-        res.check(len(sig) == len(ref_sig) and smax < 1e-10, "%s: stress 1 vs %d ranks" % (scene, np),
+        res.check(len(sig) == len(ref_sig) and smax < 1e-10, "%s: stress %s" % (scene, vs.format(np=np)),
                   "max rel diff %g" % smax)
-        print("  %s np=%d: max trajectory diff %.3g, max stress rel diff %.3g" % (scene, np, dmax, smax))
+        print("  %s, %s: max trajectory diff %.3g, max stress rel diff %.3g" % (scene, vs.format(np=np), dmax, smax))
 
 
 def run_scene(res, base, scene, script, prepare):
@@ -203,8 +203,8 @@ def main():
     if len(off) == 3:
         ref = off[("contacts-newton-on", 1)]
         for np in (1, 2):
-            compare(res, "contacts newton_pair off (%d ranks) against newton on" % np,
-                    {1: ref, 2: off[("contacts-newton-off", np)]}, 8.0)
+            compare(res, "contacts", {1: ref, 2: off[("contacts-newton-off", np)]}, 8.0,
+                    vs="newton_pair off on %d rank(s) vs newton on" % np)
     data = os.path.join(base, "fibers.data")
     write_fibers(data)
     for scheme, hinges in (("euler", "implicit"), ("ab2", "explicit")):
