@@ -23,6 +23,8 @@ REQUIRED = {   # issue 10: the CSV columns every study must have
     "fig12": ["r_p", "n_seg", "T_model", "dev_cox_percent"],
 }
 SECOND = {"fig9": "fig9_stress.csv", "fig10": "fig10_gr.csv"}
+# pictures of the fibers (lammps_fiber.render of the points' last snapshots)
+PICTURES = {"fig10": ["fig10_fibers_mu1.png", "fig10_fibers_mu20.png"]}
 
 
 def main():
@@ -57,6 +59,9 @@ def main():
         bad.append(f"{fig}.png missing")
     if fig in SECOND and not os.path.exists(os.path.join(out, SECOND[fig])):
         bad.append(f"{SECOND[fig]} missing")
+    for png in PICTURES.get(fig, []):
+        if not os.path.exists(os.path.join(out, png)) or os.path.getsize(os.path.join(out, png)) < 10000:
+            bad.append(f"{png} missing or empty")
     for b in bad:
         print(f"FAIL: {b}")
     print("PASS" if not bad else "FAIL")

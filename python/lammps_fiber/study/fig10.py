@@ -36,7 +36,7 @@ class Fig10(Study):
                     opts, f"mu{mu:g}_s{seed}", {"mu_s": mu, "seed": seed},
                     com=0.25 if opts.quick else 1.0,
                     nseg=5, rp=75.0, theta=0.8, phi=0.7, nl3=15.0,
-                    zeta=1.5 if opts.quick else 2.0, seed=seed, seff=0.05, mu_s=mu))
+                    zeta=1.5 if opts.quick else 2.0, seed=seed, seff=0.05, mu_s=mu, snapshots=True))
         return pts
 
     def reduce(self, opts, points, results):
@@ -89,6 +89,29 @@ class Fig10(Study):
         ax.legend(fontsize=8, frameon=False)
         finish_figure(fig, path, opts, rows, r"Fig. 10: helices (0.8, 0.7), $nL^3$ = 15, $S_{eff}$ = 0.05",
                       ax=ax)
+        self.plot_fibers(opts, results, path[:-len(".png")])
+
+    def plot_fibers(self, opts, results, stem):
+        """The paper's Fig. 10 (b, c): the fibers of the first seed of each
+        mu_s at its last snapshot, colored by cluster of touching fibers,
+        STEM_fibers_mu<mu_s>.png. Returns the files written."""
+        from .. import render
+        written = []
+        for mu in MUS:
+            names = sorted(n for n, r in results.items() if r.point.params.get("mu_s") == mu and r.snapshot)
+            if not names:
+                continue
+            res = results[names[0]]
+            snap = render.read_snapshot(res.snapshot)
+            labels, sizes = render.clusters(snap)
+            fig = render.render(snap, color="cluster", size=(900, 750), title=(
+                f"Fig. 10 {'(c)' if mu >= 5 else '(b)'}: helices (0.8, 0.7), nL^3 15, mu_s {mu:g}, strain "
+                f"{snap.step * res.point.dt:g}{' (quick)' if opts.quick else ''}; the largest cluster of "
+                f"touching fibers holds {max(sizes)} of {res.n_fibers}"))
+            path = f"{stem}_fibers_mu{mu:g}.png"
+            fig.savefig(path)
+            written.append(path)
+        return written
 
     def checks(self, opts, tables, results):
         rows = {r["mu_s"]: r for r in tables[0].rows}

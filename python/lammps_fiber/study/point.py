@@ -17,7 +17,8 @@ reached it writes DIR/done.json.
 
 Outputs of part k: in.part<k>, log.part<k>, series.part<k>.dat (fix
 ave/time, scene.SERIES_COLUMNS), com.part<k>.dat (fiber centres, if
-sampled). An interrupted part leaves samples past its last checkpoint; the
+sampled), snap.part<k>.dump (the segments at every checkpoint, if the scene
+asks for snapshots). An interrupted part leaves samples past its last checkpoint; the
 next part repeats those steps, and timeseries.merge_parts() keeps the
 repeated ones (and, at the restart step itself, the sample of the step that
 wrote the restart).
@@ -144,7 +145,8 @@ def _input(point, part, start):
     each followed by write_restart to a temporary name and a rename to
     restart.<step>.lmp (atomic), then removal of the previous one."""
     restart = f"restart.{start}.lmp" if start > 0 else None
-    text = point.scene.commands(part, restart, point.dt, point.sample_every, point.com_every)
+    snap = {"snap_every": point.checkpoint_every} if getattr(point.scene, "snapshots", False) else {}
+    text = point.scene.commands(part, restart, point.dt, point.sample_every, point.com_every, **snap)
     lines = [text.rstrip("\n")]
     ck = point.checkpoint_every
     prev = start if start > 0 else None

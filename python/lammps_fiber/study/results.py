@@ -42,6 +42,7 @@ class PointResult:
     avg: dict = field(default_factory=dict)     # name -> TimeAverage
     com_steps: np.ndarray = None
     com: np.ndarray = None             # (frames, N_fib, 3) fiber centres
+    snapshot: str = None               # the dump file of the last part with snapshots, if any
 
     @property
     def window(self):
@@ -148,6 +149,9 @@ def load_point(d, window_from=1.0 / 3.0):
                                                  math.nan, False, False)
         else:
             res.avg[name] = analysis.time_average(strain[keep], x, window_from, detect=eta)
+    snaps = [os.path.join(d, f) for f in sorted(os.listdir(d)) if f.startswith("snap.part") and f.endswith(".dump")]
+    if snaps:
+        res.snapshot = max(snaps, key=lambda f: int(f.rsplit(".part", 1)[1].split(".")[0]))
     cfiles = part_files(d, "com")
     if cfiles:
         steps_all, frames = [], []

@@ -56,6 +56,7 @@ class SuspensionScene:
     friction: str = "loaded"     # friction range, FRICTION_RANGES
     min_gap: float = 0.5         # smallest initial surface gap, in radii b
     substep: float = None        # fix fiber/inertialess substep (e-folds); None: whole steps
+    snapshots: bool = False      # dump the segments (render recipe) at every checkpoint
     kind: str = field(default="suspension", init=False)
 
     def __post_init__(self):
@@ -101,9 +102,11 @@ class SuspensionScene:
                            info=info)
         return info
 
-    def commands(self, part, restart, dt, sample_every, com_every):
+    def commands(self, part, restart, dt, sample_every, com_every, snap_every=0):
         """LAMMPS commands of run part 'part' up to (not including) the runs:
-        read the data file (part 0) or the restart file, styles, sampling."""
+        read the data file (part 0) or the restart file, styles, sampling;
+        snap_every > 0: snapshots of the segments, snap.part<k>.dump, for
+        lammps_fiber.render (doc/fiber_render.rst)."""
         b = self.radius
         lines = [f"# FIBER study point: {self.describe()}", "units           lj",
                  "atom_style      fiberseg"]
@@ -144,6 +147,15 @@ class SuspensionScene:
                       "compute         com all com/chunk fib",
                       f"fix             coms all ave/time {com_every} 1 {com_every} c_com[*] mode vector &",
                       f"                file com.part{part}.dat"]
+        if snap_every:
+            lines += ["compute         orient all property/atom qx qy qz qw",
+                      "compute         seg all property/atom halflen radius",
+                      "variable        shapex atom c_seg[2]",
+                      "variable        shapez atom 2*c_seg[1]",
+                      "compute         contact all fiber/contact/atom",
+                      f"dump            snap all custom {snap_every} snap.part{part}.dump id mol x y z radius &",
+                      "                c_orient[1] c_orient[2] c_orient[3] c_orient[4] v_shapex v_shapez &",
+                      "                c_contact[2] c_contact[3] c_contact[4]"]
         lines += [f"timestep        {dt:.10g}",
                   "thermo_style    custom step time c_sig[7] c_P[1] f_move[5] f_move[6] f_move[10]",
                   "thermo_modify   norm no",
