@@ -420,16 +420,13 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
 
   const bool ab2 = scheme == AB2 && history;
   if (!ab2 || !history_valid) {
-    for (int i = 0; i < nlocal; i++) {
-      if (!(mask[i] & groupbit)) continue;
-      for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
-      FiberNumerics::quat_advance(quat[i], omega[i], dtv);
-      if (ab2)
-        for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
-    }
+    if (ab2)    // the displacement of this first (Euler) step
+      for (int i = 0; i < nlocal; i++)
+        if (mask[i] & groupbit)
+          for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
+    euler_step(1.0);
     history_valid = ab2;
     history_dt = dtv;
-    advance_box();
     check_reneighbor();
     return;
   }
@@ -497,8 +494,7 @@ void FixFiberInertialess::heun_step(double t_end)
     for (int k = 0; k < 4; k++) s0[9 + k] = quat[i][k];
     FiberNumerics::quat_advance(quat[i], omega[i], dtv);
   }
-  if (t_end < 1.0) set_box(t_end);    // a sub-step's end
-  else advance_box();
+  set_box(t_end);
   comm->forward_comm();    // ghosts at the predicted state for the joint solve
   // the predictor's solve: fibers solved alone refine the factorisation of
   // the last full solve (ChainSolver::refine, second order)

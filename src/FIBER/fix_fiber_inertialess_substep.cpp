@@ -159,10 +159,15 @@ void FixFiberInertialess::box_state(double *b) const
   b[8] = domain->yz;
 }
 
-/* the box at the fraction frac of the step, between box_start and box_end */
+/* the box at the fraction frac of the step: fix deform's own at its end
+   (frac >= 1), else between box_start and box_end (a sub-step's end) */
 
 void FixFiberInertialess::set_box(double frac)
 {
+  if (frac >= 1.0) {
+    advance_box();
+    return;
+  }
   if (!deform) return;
   double b[9];
   for (int k = 0; k < 9; k++) b[k] = box_start[k] + frac * (box_end[k] - box_start[k]);
@@ -189,6 +194,5 @@ void FixFiberInertialess::euler_step(double t_end)
     for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
     FiberNumerics::quat_advance(quat[i], omega[i], dtv);
   }
-  if (t_end < 1.0) set_box(t_end);
-  else advance_box();
+  set_box(t_end);
 }
