@@ -370,7 +370,7 @@ void FixFiberInertialess::setup(int /*vflag*/)
   solve_velocities(VelocitySolve::Stage::Full, false, false);
   times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
   last_substeps = 1;
-  substepped = substep_stale = 0;
+  substepped = substep_stale = substep_late = 0;
   exchange->wall[0] = exchange->wall[1] = 0.0;
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
@@ -413,7 +413,19 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     }
   }
   if (scheme == HEUN) {
+    if (substep_efolds > 0.0) box_state(box_start);
     heun_step();
+    // the predictor's velocities can find a contact moving faster than the
+    // step's start did (it starts to slide within the step): the step is
+    // then taken again, in sub-steps planned from the faster rate
+    if (substep_efolds > 0.0) {
+      const double late = global_efolds();
+      if (late > substep_efolds) {
+        restore_step_start();
+        substep(late);
+        substep_late++;
+      }
+    }
     check_reneighbor();
     return;
   }
@@ -657,7 +669,8 @@ double FixFiberInertialess::compute_vector(int n)
     case GAP_EFOLDS: return contact_max[4];
     case SUBSTEPS: return last_substeps;
     case SUBSTEPPED: return static_cast<double>(substepped);
-    default: return static_cast<double>(substep_stale);
+    case SUBSTEP_STALE: return static_cast<double>(substep_stale);
+    default: return static_cast<double>(substep_late);
   }
 }
 

@@ -46,7 +46,8 @@ class FixFiberInertialess : public Fix {
     SUBSTEPS,            // sub-steps the last step took (1: a whole step)
     SUBSTEPPED,          // steps of this run taken in sub-steps
     SUBSTEP_STALE,       // ...of them, steps whose sub-steps passed the lists' half-skin bound
-    NOUTPUT = SUBSTEP_STALE
+    SUBSTEP_LATE,        // ...of them, steps taken again in sub-steps after heun's predictor
+    NOUTPUT = SUBSTEP_LATE
   };
 
   FixFiberInertialess(class LAMMPS *, int, char **);
@@ -137,9 +138,11 @@ class FixFiberInertialess : public Fix {
   int last_substeps;        // sub-steps of the last step (1: a whole step)
   bigint substepped;        // steps of this run taken in sub-steps
   bigint substep_stale;     // ...whose sub-steps went past the lists' half-skin bound
+  bigint substep_late;      // ...that heun's predictor sent back to be sub-stepped
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
   double global_efolds() const;
   void substep(double efolds);
+  void restore_step_start();
   void substep_forces();
   void check_substep_forces();
   void box_state(double *b) const;

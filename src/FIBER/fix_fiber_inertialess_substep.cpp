@@ -132,6 +132,28 @@ void FixFiberInertialess::substep(double efolds)
   substepped++;
 }
 
+/* back to the start of a whole heun step (the state heun_step kept, the
+   box of box_start), to take it again in sub-steps */
+
+void FixFiberInertialess::restore_step_start()
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double *s0 = start[i];
+    for (int k = 0; k < 3; k++) {
+      x[i][k] = s0[k];
+      v[i][k] = s0[3 + k];
+      omega[i][k] = s0[6 + k];
+    }
+    for (int k = 0; k < 4; k++) quat[i][k] = s0[9 + k];
+  }
+  std::copy(box_start, box_start + 9, box_end);
+  set_box(0.0);
+}
+
 /* forces and torques at a sub-step's start: pair fiber/friction, the only
    force style (init checks), evaluated again */
 

@@ -542,7 +542,7 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
                                            {5, 1.0, b, 0.0, 0.0, qy, {15.0, 15, 15 + 0.5 * dz}}});
   struct Run {
     std::vector<double> x;
-    double substepped = 0, steps = 0;
+    double substepped = 0, late = 0, steps = 0;
   };
   const auto run = [&](double dt, const std::string &substep) {
     Lammps L;
@@ -556,6 +556,7 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
     for (int tag = 1; tag <= 10; tag++)
       for (int k = 0; k < 3; k++) r.x.push_back(L.lmp->atom->x[L.local(tag)][k]);
     r.substepped = L.fix("move")->compute_vector(14);
+    r.late = L.fix("move")->compute_vector(16);
     r.steps = static_cast<double>(L.lmp->update->ntimestep);
     return r;
   };
@@ -567,7 +568,7 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
   const Run ref = run(0.0005, "no"), coarse = run(0.016, "no"), sub = run(0.016, "0.2");
   const double e_coarse = error(coarse, ref), e_sub = error(sub, ref);
   std::printf("[ substep ] largest position error: dt 0.016 %.3e, dt 0.016 substep 0.2 %.3e (%g of %g steps "
-              "sub-stepped)\n", e_coarse, e_sub, sub.substepped, sub.steps);
+              "sub-stepped, %g of them after the predictor)\n", e_coarse, e_sub, sub.substepped, sub.steps, sub.late);
   EXPECT_EQ(coarse.substepped, 0.0);
   EXPECT_GT(sub.substepped, 0.0);
   EXPECT_LT(sub.substepped, 0.25 * sub.steps);    // the contact only

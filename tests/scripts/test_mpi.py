@@ -119,13 +119,15 @@ dump_modify d sort id format float %.17g
 run 200
 """
 
-# the same floc with sub-steps at a low threshold (0.5 e-folds), so that
-# steps of the 200 are sub-stepped: the decision and every sub-step's force
-# evaluation, solve and box are global, the sub-stepped count (f_move[15])
-# is in the compared output
+# the same floc with sub-steps at a low threshold (1 e-fold): of the 200
+# steps ~75 are sub-stepped, ~10 of them only after heun's predictor found
+# the contacts faster than the step's start (the step is taken again). The
+# decisions and every sub-step's force evaluation, solve and box are global;
+# the sub-stepped and taken-again counts (f_move[15], f_move[17]) are in the
+# compared output
 FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
-                            "fix move all fiber/inertialess eta0 1.0 substep 0.5\n").replace(
-    "f_move[10] file stress.txt", "f_move[10] f_move[15] file stress.txt")
+                            "fix move all fiber/inertialess eta0 1.0 substep 1\n").replace(
+    "f_move[10] file stress.txt", "f_move[10] f_move[15] f_move[17] file stress.txt")
 
 
 def write_fibers(path, nl3=3):
@@ -253,8 +255,12 @@ def main():
                         lambda d: os.symlink(os.path.join(floc_dir, "floc.restart"), os.path.join(d, "floc.restart")))
         compare(res, "floc-substep", out, 20.0)
         for np, (traj, sig) in sorted(out.items()):
-            res.check(sig[-1][8] > 0, "floc-substep on %d ranks: steps were sub-stepped" % np,
-                      "%g sub-stepped steps" % sig[-1][8])
+            res.check(0 < sig[-1][8] < 200 and sig[-1][9] > 0,
+                      "floc-substep on %d ranks: some steps sub-stepped, some of them after the predictor, "
+                      "the others whole" % np, "%g sub-stepped steps, %g after the predictor" % (sig[-1][8], sig[-1][9]))
+            gaps = read_stress(os.path.join(base, "floc-substep_np%d" % np, "gap.txt"))
+            res.check(len(gaps) == 8 and max(r[1] for r in gaps) < 1e-3,
+                      "floc-substep on %d ranks: joint gaps < 1e-3 l" % np, str([r[1] for r in gaps]))
     res.finish()
 
 
