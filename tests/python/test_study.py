@@ -22,7 +22,7 @@ import numpy as np
 from lammps_fiber import analysis
 from lammps_fiber.study import STUDIES
 from lammps_fiber.study.point import part_files
-from lammps_fiber.study.report import read_csv
+from lammps_fiber.study.report import read_csv, sub_step_variants, write_csv
 from lammps_fiber.study.scene import SERIES_COLUMNS
 
 # one U-fiber point of the quick fig6 set, five checkpoints over strain 5
@@ -103,21 +103,41 @@ def test_substep_reaches_the_input_and_the_header():
     r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
                "--out", out])
     check("a study with --substep 2 runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6", "u_mu5_s1", "in.part0")) as f:
+    with open(os.path.join(out, "fig6_substep2", "u_mu5_s1", "in.part0")) as f:
         text = f.read()
     check("the point's fix fiber/inertialess has substep 2",
           "fix             move all fiber/inertialess eta0 1.0 substep 2\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6.csv"))
+    head, _ = read_csv(os.path.join(out, "fig6_substep2.csv"))
     check("the CSV header names the sub-steps", any("fix fiber/inertialess substep 2" in h for h in head),
           "\n".join(head))
     r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--out", out, "--resume"])
-    check("--resume without --substep refuses the sub-stepped point (exit 2)",
-          r.returncode == 2 and "different run" in r.stderr, r.stderr[-300:])
+    check("whole steps in the same directory are a study of their own (exit 0)", r.returncode == 0,
+          r.stdout[-500:] + r.stderr[-500:])
+    whole, _ = read_csv(os.path.join(out, "fig6.csv"))
+    sub, _ = read_csv(os.path.join(out, "fig6_substep2.csv"))
+    check("... beside the sub-stepped one, which it leaves as it was",
+          any("none (whole steps)" in h for h in whole) and sub == head, "\n".join(whole))
     r = study(["fig6", "--quick", "--only", "u_mu5", "--strain", "1", "--out", os.path.join(TMP, "short")])
     check("a strain too short for the steady-state detection is refused (exit 2, says how long)",
           r.returncode == 2 and "--strain 2 or more" in r.stderr and "Traceback" not in r.stderr, r.stderr[-300:])
     r = study(["fig6", "--quick", "--substep", "0"])
     check("--substep 0 is refused (exit 2)", r.returncode == 2 and "--substep" in r.stderr, r.stderr[-300:])
+
+
+@test
+def test_a_figure_finds_the_other_sub_step_setting_beside_it():
+    out = os.path.join(TMP, "variants")
+    cols = ["theta_eq", "eta_sp"]
+    write_csv(os.path.join(out, "fig5.csv"), cols, [{"theta_eq": 0.4, "eta_sp": 0.3}],
+              ["sub-steps: none (whole steps)"])
+    write_csv(os.path.join(out, "fig5_substep2.csv"), cols, [{"theta_eq": 0.5, "eta_sp": 0.9}],
+              ["sub-steps: fix fiber/inertialess substep 2"])
+    write_csv(os.path.join(out, "fig6.csv"), cols, [{"theta_eq": 0.1, "eta_sp": 0.1}], ["sub-steps: none (whole steps)"])
+    a = sub_step_variants(os.path.join(out, "fig5_substep2.png"), "fig5")
+    b = sub_step_variants(os.path.join(out, "fig5.png"), "fig5")
+    check("the sub-stepped figure finds the whole steps, and only those",
+          a == [("whole steps", [{"theta_eq": 0.4, "eta_sp": 0.3}])], repr(a))
+    check("the whole-step figure finds the sub-steps", b == [("substep 2", [{"theta_eq": 0.5, "eta_sp": 0.9}])], repr(b))
 
 
 if __name__ == "__main__":

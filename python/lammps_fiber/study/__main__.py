@@ -54,7 +54,7 @@ def _parser():
     ap.add_argument("--substep", type=float, metavar="E",
                     help="take the steps in which a contact's normal force would change by more than E "
                          "e-folds in sub-steps (fix fiber/inertialess substep; default: whole steps); "
-                         "2 keeps the helix flocs running at dt gdot 0.004 (bench/README.md)")
+                         "2 keeps the helix flocs running at dt gdot 0.004 (bench/README.md); writes FIG_substepE.*")
     ap.add_argument("--window-from", dest="window_from", type=float,
                     help="averaging window starts at this fraction of the strain at the earliest "
                          "(default 1/3, --quick 1/2; later if the steady state starts later)")

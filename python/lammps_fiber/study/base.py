@@ -90,8 +90,11 @@ class Study:
         return opts.dt if opts.dt is not None else DEFAULT_DT
 
     def tag(self, opts):
-        """Output name: FIG, or FIG_friction_gap for friction out to the gap cutoff."""
-        return self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
+        """Output name: FIG, with _friction_gap for friction out to the gap
+        cutoff and _substep<E> for sub-steps (--substep E): each variant has
+        its own points, CSV and figure beside the others."""
+        return (self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
+                + (f"_substep{opts.substep:g}" if opts.substep else ""))
 
     def checkpoint(self, opts):
         if opts.checkpoint is not None:

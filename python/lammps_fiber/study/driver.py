@@ -6,7 +6,7 @@ files and the figure, and evaluate the study's checks.
 
 Layout of the output directory OUT:
   OUT/TAG.csv, OUT/TAG.png             the study's table and figure (TAG = FIG,
-                                       or FIG_friction_gap)
+                                       FIG_friction_gap, FIG_substep<E>, ...)
   OUT/TAG_<suffix>.csv                 further tables (g(r) curves, ...)
   OUT/TAG/<point>/                     one directory per point (spec.json,
                                        data file, inputs, logs, samples,

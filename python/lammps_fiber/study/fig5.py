@@ -4,7 +4,7 @@ against their equilibrium bend theta_eq, (N_seg, r_p, nL^3, S_eff, phi_eq,
 mu_s) = (5, 75, 20, 0.05, 0, 20), after strain 1500."""
 
 from .base import Study, Table
-from .report import finish_figure, paper_marker, setup_matplotlib
+from .report import finish_figure, paper_marker, setup_matplotlib, sub_step_variants
 from .rows import columns, combine
 
 THETAS = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8]
@@ -43,18 +43,31 @@ class Fig5(Study):
         rows = tables[0].rows
         th = [r["theta_eq"] for r in rows]
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+        own = f"substep {opts.substep:g}" if opts.substep else "whole steps"
         ax.errorbar(th, [r["eta_sp"] for r in rows], yerr=[r["eta_sp_err"] for r in rows],
-                    marker="o", capsize=3, color="C0", label="FIBER")
+                    marker="o", capsize=3, color="C0", label=f"FIBER, {own}")
         for r in rows:
             if r["floc"] == 1:
                 ax.plot([r["theta_eq"]], [r["eta_sp"]], "s", mfc="none", mec="C3", ms=11)
+        # the other sub-step setting, where its CSV lies beside this figure
+        # (whole steps up to theta_eq 0.4, sub-steps in the flocs above)
+        for k, (label, other) in enumerate(sub_step_variants(path, self.name)):
+            m = "^v<>"[k % 4]
+            ax.errorbar([r["theta_eq"] for r in other], [r["eta_sp"] for r in other],
+                        yerr=[r["eta_sp_err"] for r in other], marker=m, ls=":", capsize=3, color="0.45",
+                        mfc="none", label=f"FIBER, {label}")
+            for r in other:
+                if r["floc"] == 1:
+                    ax.plot([r["theta_eq"]], [r["eta_sp"]], "s", mfc="none", mec="C3", ms=11)
+            bx.plot([r["theta_eq"] for r in other], [r["n_c"] for r in other], m, ls=":", color="0.45",
+                    mfc="none", label=rf"FIBER, $h < b$, {label}")
         ax.axvline(PAPER_JUMP, color="0.6", ls="--", lw=1, label=r"paper: jump (flocs) at $\theta_{eq}$ = 0.5")
         ax.plot([], [], "s", mfc="none", mec="C3", label=r"floc: $g(0.01L) \geq 3$")
         ax.set_xlabel(r"$\theta_{eq}$")
         ax.set_ylabel(r"$\eta_{sp}$")
         ax.set_yscale("log")
         ax.legend(fontsize=8, frameon=False)
-        bx.plot(th, [r["n_c"] for r in rows], "o-", color="C1", label=r"FIBER, $h < b$")
+        bx.plot(th, [r["n_c"] for r in rows], "o-", color="C1", label=rf"FIBER, $h < b$, {own}")
         bx.plot(th, [r["n_c_loaded"] for r in rows], "v--", color="C2", mfc="none",
                 label=r"FIBER, friction rows ($h < b/4$)" if opts.friction == "loaded" else "FIBER, friction rows")
         paper_marker(bx, list(PAPER_NC), list(PAPER_NC.values()), label="paper, $\\gamma$ = 1500")

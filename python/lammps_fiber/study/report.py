@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import __version__, _repo_root, analysis
 
-__all__ = ["fiber_version", "write_csv", "read_csv", "combine_seeds", "paper_marker",
+__all__ = ["fiber_version", "write_csv", "read_csv", "sub_step_variants", "combine_seeds", "paper_marker",
            "setup_matplotlib", "finish_figure", "fmt"]
 
 
@@ -65,6 +65,26 @@ def read_csv(path):
             (head if line.startswith("#") else body).append(line)
     rows = list(csv.DictReader(body))
     return [h[2:].rstrip("\n") for h in head], rows
+
+
+def sub_step_variants(png_path, name):
+    """The tables of study 'name' run with the other sub-step setting and
+    lying beside png_path (OUT/name.csv, OUT/name_substep<E>.csv, not the one
+    being drawn): [(label, rows)], rows as dicts of floats, for figures that
+    show both."""
+    import glob
+    out = os.path.dirname(os.path.abspath(png_path))
+    own = os.path.splitext(os.path.basename(png_path))[0]
+    found = []
+    for path in sorted(glob.glob(os.path.join(out, f"{name}.csv")) + glob.glob(os.path.join(out, f"{name}_substep*.csv"))):
+        tag = os.path.splitext(os.path.basename(path))[0]
+        if tag == own:
+            continue
+        head, rows = read_csv(path)
+        line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: ?")
+        label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
+        found.append((label, [{k: float(v) for k, v in r.items()} for r in rows]))
+    return found
 
 
 def combine_seeds(items, key, value):
