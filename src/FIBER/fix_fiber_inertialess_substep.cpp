@@ -95,12 +95,17 @@ void FixFiberInertialess::substep(double efolds)
   // (the implicit normal rows of a long step overshoot): the plan still
   // holds, so that an event that starts within the step is resolved
   double planned = 0.0;
+  bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
   while (t < 1.0) {
     if (++m > MAX_SUBSTEPS)
       error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} would need more than {} sub-steps to keep the "
                                     "change of a contact's normal force below {} e-folds per sub-step (a contact "
-                                    "gap closes at {:.4g} decay lengths per unit time); reduce the timestep",
-                                    update->ntimestep, MAX_SUBSTEPS, substep_efolds, rate));
+                                    "gap closes at {:.4g} decay lengths per unit time); {}",
+                                    update->ntimestep, MAX_SUBSTEPS, substep_efolds, rate,
+                                    stale ? "its sub-steps had moved segments past the neighbor lists' half-skin "
+                                            "bound, so contacts may have been missing from the lists: raise the "
+                                            "skin (neighbor command) or reduce the timestep"
+                                          : "reduce the timestep"));
     const double left = (1.0 - t) * dt;
     const double parts = std::max({1.0, planned, std::ceil(rate * left / substep_efolds)});
     planned = parts - 1.0;
@@ -117,7 +122,8 @@ void FixFiberInertialess::substep(double efolds)
     // the lists are rebuilt between steps only: past LAMMPS's half-skin
     // bound, a pair that came from beyond the skin could be missing from
     // the rest of the step's force evaluations
-    if (t < 1.0 && neigh_flow && lamda0 && lists_outdated()) {
+    if (t < 1.0 && !stale && neigh_flow && lamda0 && lists_outdated()) {
+      stale = true;
       substep_stale++;
       if (substep_stale == 1 && comm->me == 0)
         error->warning(FLERR, fmt::format("Fix {} (fiber/inertialess): the sub-steps of step {} moved segments past "
