@@ -7,7 +7,8 @@
 //      mean size of the largest cluster, sticking contacts, active-set
 //      passes per solve, and the wall time per step of the clusters (gather,
 //      solve, scatter) and of the whole step: the cost against the cluster
-//      size; then the floc after strain 10 (1000 steps);
+//      size; then the floc after strain 10 (1000 steps); then (not quick)
+//      the floc grown to most of the segments, strain 10-30 with substep 2;
 //   2. with more than one rank (mpirun -np N): the floc after strain 10 and
 //      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
 //      on rank 0 alone and on all N ranks, in this run: the speed-up of the
@@ -46,13 +47,13 @@ std::string build(const std::string &name, int zeta, double theta, double phi)
   return path;
 }
 
-std::string scene(const std::string &data)
+std::string scene(const std::string &data, const std::string &move_keywords = "")
 {
   return "units lj\natom_style fiberseg\nbond_style zero\nread_data " + data +
       "\nbond_coeff *\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
       "pair_coeff * * scaled 900 20 20\ntimestep " + std::to_string(DT) +
       "\nfix flow all deform 1 xz erate 1.0 remap v flip yes\n"
-      "fix move all fiber/inertialess eta0 1.0\nfix joint all fiber/joint seff 0.05\n"
+      "fix move all fiber/inertialess eta0 1.0" + move_keywords + "\nfix joint all fiber/joint seff 0.05\n"
       "thermo 0\n";
 }
 
@@ -172,6 +173,27 @@ int main(int argc, char **argv)
     std::printf("\n# the floc after strain %.0f: %d steps\n%s", growth * DT, floc, HEAD);
     print(b);
     std::printf("strain 1500 at this cost: %.1f min\n\n", 1500.0 / DT * b.step / 60.0);
+    if (!quick) {
+      // the floc grown further, to most of the segments: whole steps end
+      // between strain 25 and 75 here (bench/README.md), sub-steps keep it
+      Instance G(self);
+      G.cmds(scene(helix, " substep 2"));
+      G.cmd("run " + std::to_string(growth) + " post no");
+      const int grown_block = 1250, grown = 5000;
+      std::printf("# 1b. the same helices with substep 2, the floc grown from strain %.0f on: means over blocks of %d "
+                  "steps\n| strain (block end) | largest cluster (segments) | sticking contacts | passes per solve | "
+                  "clusters | clusters ms/step | step ms/step | sub-stepped steps | of them after the predictor |\n"
+                  "|---|---|---|---|---|---|---|---|---|\n", growth * DT, grown_block);
+      auto *move = static_cast<FixFiberInertialess *>(G.lmp->modify->fix[G.lmp->modify->find_fix("move")]);
+      for (int s = 0; s < grown; s += grown_block) {
+        const Block b = run_block(G, grown_block, self);    // f_move[15], [17] count the steps of each run
+        std::printf("| %.1f | %.0f | %.0f | %.2f | %.1f | %.2f | %.2f | %.0f | %.0f |\n", b.strain, b.largest, b.sticking,
+                    b.passes, b.clusters, 1e3 * b.cluster, 1e3 * b.step,
+                    move->compute_vector(FixFiberInertialess::SUBSTEPPED - 1),
+                    move->compute_vector(FixFiberInertialess::SUBSTEP_LATE - 1));
+      }
+      std::printf("\n");
+    }
   }
 
   // 2. rank 0 alone against all ranks
