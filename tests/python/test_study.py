@@ -138,6 +138,9 @@ def test_a_figure_finds_the_other_sub_step_setting_beside_it():
     check("the sub-stepped figure finds the whole steps, and only those",
           a == [("whole steps", [{"theta_eq": 0.4, "eta_sp": 0.3}])], repr(a))
     check("the whole-step figure finds the sub-steps", b == [("substep 2", [{"theta_eq": 0.5, "eta_sp": 0.9}])], repr(b))
+    write_csv(os.path.join(out, "fig5.csv"), cols, [{"theta_eq": 0.4, "eta_sp": 0.3}], ["a table from before --substep"])
+    c = sub_step_variants(os.path.join(out, "fig5_substep2.png"), "fig5")
+    check("a table without a sub-steps line is whole steps", c and c[0][0] == "whole steps", repr(c))
 
 
 if __name__ == "__main__":

@@ -81,7 +81,8 @@ def sub_step_variants(png_path, name):
         if tag == own:
             continue
         head, rows = read_csv(path)
-        line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: ?")
+        # tables written before --substep existed have no such line: whole steps
+        line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: none")
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
         found.append((label, [{k: float(v) for k, v in r.items()} for r in rows]))
     return found
