@@ -147,6 +147,7 @@ class FixFiberInertialess : public Fix {
   void check_substep_forces();
   void box_state(double *b) const;
   void set_box(double frac);
+  void put_box(const double *b);
   void euler_step(double t_end);
 
   void choose_scheme();

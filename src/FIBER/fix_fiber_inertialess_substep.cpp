@@ -156,8 +156,7 @@ void FixFiberInertialess::restore_step_start()
     }
     for (int k = 0; k < 4; k++) quat[i][k] = s0[9 + k];
   }
-  std::copy(box_start, box_start + 9, box_end);
-  set_box(0.0);
+  put_box(box_start);
 }
 
 /* forces and torques at a sub-step's start: pair fiber/friction, the only
@@ -196,9 +195,16 @@ void FixFiberInertialess::set_box(double frac)
     advance_box();
     return;
   }
-  if (!deform) return;
   double b[9];
   for (int k = 0; k < 9; k++) b[k] = box_start[k] + frac * (box_end[k] - box_start[k]);
+  put_box(b);
+}
+
+/* the box state b (box_state's layout) into the domain */
+
+void FixFiberInertialess::put_box(const double *b)
+{
+  if (!deform) return;
   for (int k = 0; k < 3; k++) {
     domain->boxlo[k] = b[k];
     domain->boxhi[k] = b[3 + k];

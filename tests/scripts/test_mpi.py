@@ -171,6 +171,14 @@ def compare(res, scene, out, box, vs="1 vs {np} ranks"):
         print("  %s, %s: max trajectory diff %.3g, max stress rel diff %.3g" % (scene, vs.format(np=np), dmax, smax))
 
 
+def check_joint_gaps(res, base, scene, np):
+    """The largest joint gap before projection of a floc scene's 200 steps
+    (gap.txt, every 25): the hard-case bound 1e-3 l (l = 1)."""
+    gaps = read_stress(os.path.join(base, "%s_np%d" % (scene, np), "gap.txt"))
+    res.check(len(gaps) == 8 and max(r[1] for r in gaps) < 1e-3,
+              "%s on %d ranks: joint gaps < 1e-3 l (l = 1)" % (scene, np), str([r[1] for r in gaps]))
+
+
 def run_scene(res, base, scene, script, prepare):
     out = {}
     for np in (1, 2, 4):
@@ -244,9 +252,7 @@ def main():
             # the largest joint gap before projection (a few 1e-6 here; its
             # round-off, ~1e-15, is that of positions ~10, so it is not part
             # of the relative comparison): the hard-case bound 1e-3 l
-            gaps = read_stress(os.path.join(base, "floc_np%d" % np, "gap.txt"))
-            res.check(len(gaps) == 8 and max(r[1] for r in gaps) < 1e-3,
-                      "floc on %d ranks: joint gaps < 1e-3 l (l = 1)" % np, str([r[1] for r in gaps]))
+            check_joint_gaps(res, base, "floc", np)
             largest = min(r[7] for r in sig)
             res.check(largest > 400 and min(r[5] for r in sig) > 100,
                       "floc on %d ranks: one cluster of more than half the 800 segments, > 100 sticking contacts" % np,
@@ -258,9 +264,7 @@ def main():
             res.check(0 < sig[-1][8] < 200 and sig[-1][9] > 0,
                       "floc-substep on %d ranks: some steps sub-stepped, some of them after the predictor, "
                       "the others whole" % np, "%g sub-stepped steps, %g after the predictor" % (sig[-1][8], sig[-1][9]))
-            gaps = read_stress(os.path.join(base, "floc-substep_np%d" % np, "gap.txt"))
-            res.check(len(gaps) == 8 and max(r[1] for r in gaps) < 1e-3,
-                      "floc-substep on %d ranks: joint gaps < 1e-3 l" % np, str([r[1] for r in gaps]))
+            check_joint_gaps(res, base, "floc-substep", np)
     res.finish()
 
 

@@ -46,9 +46,12 @@ class Fig5(Study):
         own = f"substep {opts.substep:g}" if opts.substep else "whole steps"
         ax.errorbar(th, [r["eta_sp"] for r in rows], yerr=[r["eta_sp_err"] for r in rows],
                     marker="o", capsize=3, color="C0", label=f"FIBER, {own}")
-        for r in rows:
-            if r["floc"] == 1:
-                ax.plot([r["theta_eq"]], [r["eta_sp"]], "s", mfc="none", mec="C3", ms=11)
+        def mark_flocs(table):
+            for r in table:
+                if r["floc"] == 1:
+                    ax.plot([r["theta_eq"]], [r["eta_sp"]], "s", mfc="none", mec="C3", ms=11)
+
+        mark_flocs(rows)
         # the other sub-step setting, where its CSV lies beside this figure
         # (whole steps up to theta_eq 0.4, sub-steps in the flocs above)
         for k, (label, other) in enumerate(sub_step_variants(path, self.name)):
@@ -56,9 +59,7 @@ class Fig5(Study):
             ax.errorbar([r["theta_eq"] for r in other], [r["eta_sp"] for r in other],
                         yerr=[r["eta_sp_err"] for r in other], marker=m, ls=":", capsize=3, color="0.45",
                         mfc="none", label=f"FIBER, {label}")
-            for r in other:
-                if r["floc"] == 1:
-                    ax.plot([r["theta_eq"]], [r["eta_sp"]], "s", mfc="none", mec="C3", ms=11)
+            mark_flocs(other)
             bx.plot([r["theta_eq"] for r in other], [r["n_c"] for r in other], m, ls=":", color="0.45",
                     mfc="none", label=rf"FIBER, $h < b$, {label}")
         ax.axvline(PAPER_JUMP, color="0.6", ls="--", lw=1, label=r"paper: jump (flocs) at $\theta_{eq}$ = 0.5")

@@ -76,7 +76,8 @@ def sub_step_variants(png_path, name):
     out = os.path.dirname(os.path.abspath(png_path))
     own = os.path.splitext(os.path.basename(png_path))[0]
     found = []
-    for path in sorted(glob.glob(os.path.join(out, f"{name}.csv")) + glob.glob(os.path.join(out, f"{name}_substep*.csv"))):
+    whole = os.path.join(out, f"{name}.csv")
+    for path in ([whole] if os.path.exists(whole) else []) + sorted(glob.glob(os.path.join(out, f"{name}_substep*.csv"))):
         tag = os.path.splitext(os.path.basename(path))[0]
         if tag == own:
             continue
