@@ -7,8 +7,8 @@
 # the step's projection, every 10th step), sub-stepped steps, wall time, and
 # the ERROR that ended the run if one did.
 #
-#   bash bench/floc_hard_case.sh <build dir> <strain> "<mu_s> <substep>" ...
-#   e.g. bash bench/floc_hard_case.sh build 200 "20 2" "20 no" "100 2"
+#   bash bench/floc_hard_case.sh <build dir> <strain> "<mu_s> <substep> [<drift>]" ...
+#   e.g. bash bench/floc_hard_case.sh build 200 "20 2" "20 no" "100 2" "20 2 5e-4"
 set -u
 build=$(cd "$1" && pwd); strain=$2; shift 2
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,23 +27,26 @@ pair_style      fiber/friction normal implicit
 pair_coeff      * * scaled 900 20 ${mu}
 timestep        0.004
 fix             flow all deform 1 xz erate 1.0 remap v flip yes
-fix             move all fiber/inertialess eta0 1.0 substep ${sub}
+fix             move all fiber/inertialess eta0 1.0 substep ${sub} ${extra}
 fix             joint all fiber/joint seff 0.05
 variable        n equal round(${strain}/0.004)
-thermo_style    custom step atoms f_joint[3] f_move[10] f_move[15] f_move[13]
+thermo_style    custom step atoms f_joint[3] f_move[10] f_move[15] f_move[13] f_move[18]
 thermo_modify   norm no lost error
 thermo          10
 run             ${n}
 IN
-printf "%-6s %-8s %-8s %-10s %-12s %-8s %s\n" mu_s substep strain "max gap/l" "sub-stepped" "wall s" "ended by"
+printf "%-6s %-8s %-6s %-8s %-10s %-12s %-8s %-8s %s\n" mu_s substep drift strain "max gap/l" "sub-stepped" "for drift" "wall s" "ended by"
 for case in "$@"; do
   set -- $case
-  log=log.mu$1_sub$2
+  drift=${3:-no}
+  extra=""
+  [ "$drift" != no ] && extra="drift $drift"
+  log=log.mu$1_sub$2_drift$drift
   t0=$(date +%s.%N)
-  "$build/lmp_fiber" -in in.hard -var mu "$1" -var sub "$2" -var strain "$strain" -log "$log" > /dev/null 2>&1
+  "$build/lmp_fiber" -in in.hard -var mu "$1" -var sub "$2" -var extra "$extra" -var strain "$strain" -log "$log" > /dev/null 2>&1
   t1=$(date +%s.%N)
   err=$(grep -m1 "ERROR" "$log" | cut -c1-100)
-  last=$(awk '$1 ~ /^[0-9]+$/ && NF == 6 {s = $1; if ($3 > g) g = $3; sub_ = $5} END {printf "%g %g %d", s * 0.004, g, sub_}' "$log")
-  set -- $1 $2 $last
-  printf "%-6s %-8s %-8s %-10.3g %-12s %-8.0f %s\n" "$1" "$2" "$3" "$4" "$5" "$(echo "$t1 - $t0" | bc)" "${err:-the end of the run}"
+  last=$(awk '$1 ~ /^[0-9]+$/ && NF == 7 {s = $1; if ($3 + 0 > g + 0) g = $3; sub_ = $5; d = $7} END {printf "%g %g %d %d", s * 0.004, g, sub_, d}' "$log")
+  set -- $1 $2 $drift $last
+  printf "%-6s %-8s %-6s %-8s %-10.3g %-12s %-8s %-8.0f %s\n" "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$(echo "$t1 - $t0" | bc)" "${err:-the end of the run}"
 done

@@ -41,12 +41,13 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
     max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
-    lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0)
+    lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
+    substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0)
 {
   double eta0 = -1.0;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
-                            "[predictor refine|solve] [substep no|<e-folds>]";
+                            "[predictor refine|solve] [substep no|<e-folds>] [drift no|<bound>]";
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -83,6 +84,15 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
                                         "only, the default) or the largest change of a contact's normal force "
                                         "per sub-step in e-folds (a dh), > 0, e.g. 2", val));
       }
+    } else if (key == "drift") {
+      if (strcmp(val, "no") == 0) drift_bound = 0.0;
+      else {
+        drift_bound = utils::numeric(FLERR, val, false, lmp);
+        if (!(drift_bound > 0.0))
+          error->all(FLERR, fmt::format("Fix fiber/inertialess drift {} is not allowed; give no (the default) or "
+                                        "the largest joint gap a whole heun step may leave, relative to the "
+                                        "segment half-length, > 0, e.g. 5e-4", val));
+      }
     } else if (key == "reneighbor") {
       if (strcmp(val, "flow") == 0) neigh_flow = true;
       else if (strcmp(val, "lammps") == 0) neigh_flow = false;
@@ -105,6 +115,9 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     iarg += 2;
   }
   if (eta0 < 0.0) error->all(FLERR, "Fix fiber/inertialess needs the keyword eta0" + usage);
+  if (drift_bound > 0.0 && !(substep_efolds > 0.0))
+    error->all(FLERR, "Fix fiber/inertialess drift takes a step again in sub-steps and needs the keyword substep "
+                      "(e.g. substep 2 drift 5e-4)");
   solve.mobility.eta0 = eta0;
   exchange = new FiberSolveExchange(lmp, this);
   force_reneighbor = 1;    // the flow-frame check (reneighbor flow)
@@ -183,6 +196,11 @@ void FixFiberInertialess::init()
   exchange->connect(joint, pair);
   choose_scheme();
   if (substep_efolds > 0.0) check_substep_forces();
+  if (drift_bound > 0.0 && (scheme != HEUN || !joint))
+    error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a whole heun step leaves: it needs "
+                                  "scheme heun (this fix has {}) and a fix fiber/joint{}",
+                                  scheme == EULER ? "euler" : scheme == AB2 ? "ab2" : "heun",
+                                  joint ? "" : " (there is none)"));
   solve.hinges = joint && joint->hinges_implicit() ? FiberNumerics::HingeMode::Implicit
                                                    : FiberNumerics::HingeMode::Explicit;
   solve.mobility.forget();
@@ -370,7 +388,8 @@ void FixFiberInertialess::setup(int /*vflag*/)
   solve_velocities(VelocitySolve::Stage::Full, false, false);
   times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
   last_substeps = 1;
-  substepped = substep_stale = substep_late = 0;
+  substepped = substep_stale = substep_late = substep_drift = 0;
+  drift_global = 0.0;
   exchange->wall[0] = exchange->wall[1] = 0.0;
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
@@ -418,12 +437,20 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     // the predictor's velocities can find a contact moving faster than the
     // step's start did (it starts to slide within the step): the step is
     // then taken again, in sub-steps planned from the faster rate
+    // and the joints can have drifted apart by more than the bound of the
+    // keyword drift (heun keeps them closed to second order only: a segment
+    // whose rotation rate changes by dw within the step misses its joint by
+    // ~ l dt^2 |w| |dw|): the step is then taken in sub-steps of h, the
+    // drift falling as h^2 (or faster)
     if (substep_efolds > 0.0) {
-      const double late = global_efolds();
-      if (late > substep_efolds) {
+      const double late = late_estimates();
+      const double parts = drift_bound > 0.0 && drift_global > drift_bound
+          ? std::ceil(std::sqrt(drift_global / drift_bound)) : 1.0;
+      if (late > substep_efolds || parts > 1.0) {
         restore_step_start();
-        substep(late);
-        substep_late++;
+        substep(late, parts);
+        if (late > substep_efolds) substep_late++;
+        else substep_drift++;
       }
     }
     check_reneighbor();
@@ -670,7 +697,8 @@ double FixFiberInertialess::compute_vector(int n)
     case SUBSTEPS: return last_substeps;
     case SUBSTEPPED: return static_cast<double>(substepped);
     case SUBSTEP_STALE: return static_cast<double>(substep_stale);
-    default: return static_cast<double>(substep_late);
+    case SUBSTEP_LATE: return static_cast<double>(substep_late);
+    default: return static_cast<double>(substep_drift);
   }
 }
 

@@ -47,7 +47,8 @@ class FixFiberInertialess : public Fix {
     SUBSTEPPED,          // steps of this run taken in sub-steps
     SUBSTEP_STALE,       // ...of them, steps whose sub-steps passed the lists' half-skin bound
     SUBSTEP_LATE,        // ...of them, steps taken again in sub-steps after heun's predictor
-    NOUTPUT = SUBSTEP_LATE
+    SUBSTEP_DRIFT,       // ...of them, steps taken again in sub-steps for their joints' drift (keyword drift)
+    NOUTPUT = SUBSTEP_DRIFT
   };
 
   FixFiberInertialess(class LAMMPS *, int, char **);
@@ -139,9 +140,16 @@ class FixFiberInertialess : public Fix {
   bigint substepped;        // steps of this run taken in sub-steps
   bigint substep_stale;     // ...whose sub-steps went past the lists' half-skin bound
   bigint substep_late;      // ...that heun's predictor sent back to be sub-stepped
+  // keyword drift: the largest joint gap relative to the half-length that a
+  // whole heun step may leave for the next projection to close (MODEL.md
+  // 7.3b), 0 for no bound; drift_global: that gap after the last whole step
+  double drift_global, drift_bound;
+  bigint substep_drift;
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
+  double local_efolds() const;
   double global_efolds() const;
-  void substep(double efolds);
+  double late_estimates();
+  void substep(double efolds, double min_parts = 1.0);
   void restore_step_start();
   void substep_forces();
   void check_substep_forces();

@@ -24,6 +24,7 @@
 #include "fmt/format.h"
 #include "force.h"
 #include "fix.h"
+#include "fix_fiber_joint.h"
 #include "modify.h"
 #include "pair_fiber_friction.h"
 #include "update.h"
@@ -69,17 +70,42 @@ void FixFiberInertialess::check_substep_forces()
    outside it the bound a F_N m dtv (their gap relaxation rate times dtv)
    of the last force evaluation */
 
+double FixFiberInertialess::local_efolds() const
+{
+  return std::max(solve.stats().gap_efolds, pair ? pair->explicit_rate() * dtv : 0.0);
+}
+
 double FixFiberInertialess::global_efolds() const
 {
-  const double mine = std::max(solve.stats().gap_efolds, pair ? pair->explicit_rate() * dtv : 0.0);
+  const double mine = local_efolds();
   double all;
   MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE, MPI_MAX, world);
   return all;
 }
 
-/* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its start */
+/* after a whole heun step: the e-folds of its predictor's solve
+   (global_efolds) and, with the keyword drift, into drift_global the largest
+   joint gap it left (ghosts brought to the step's end first), in one
+   reduction */
 
-void FixFiberInertialess::substep(double efolds)
+double FixFiberInertialess::late_estimates()
+{
+  double gap = 0.0;
+  if (drift_bound > 0.0) {
+    comm->forward_comm();
+    gap = joint->local_max_gap();
+  }
+  const double mine[2] = {local_efolds(), gap};
+  double all[2];
+  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  drift_global = all[1];
+  return all[0];
+}
+
+/* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its
+   start; min_parts: at least that many (the joint drift estimate) */
+
+void FixFiberInertialess::substep(double efolds, double min_parts)
 {
   const double dt = update->dt;
   box_state(box_start);
@@ -94,7 +120,7 @@ void FixFiberInertialess::substep(double efolds)
   // sub-step's solve can find them slower than the whole step's solve did
   // (the implicit normal rows of a long step overshoot): the plan still
   // holds, so that an event that starts within the step is resolved
-  double planned = 0.0;
+  double planned = min_parts;
   bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
   while (t < 1.0) {
     if (++m > MAX_SUBSTEPS)

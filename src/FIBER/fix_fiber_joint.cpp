@@ -273,18 +273,42 @@ void FixFiberJoint::setup_run(double eta0, double gdot, int integrator_groupbit,
   for (int m = 0; m < nf; m++)
     if (fiber_joints[m] > 0 && !all[m])
       error->all(FLERR, fmt::format("Fix fiber/joint: the joints of fiber {} form a loop; a fiber is an open chain", m));
-  double **x = atom->x, **quat = AtomVecFiberSeg::quat_of(atom);
   const double *halflen = AtomVecFiberSeg::halflen_of(atom);
   for (int c = 0; c < list.size(); c++)
     for (int e = list.first[c]; e + 1 < list.first[c + 1]; e++) {
       const int i = list.atom[e], j = list.atom[e + 1];
-      const Eigen::Vector3d gap = (unwrapped(x[i], domain->h, list.image[e]) + halflen[i] * FiberNumerics::quat_axis(quat[i])) -
-          (unwrapped(x[j], domain->h, list.image[e + 1]) - halflen[j] * FiberNumerics::quat_axis(quat[j]));
-      if (gap.norm() > GAP_TOL * std::max(halflen[i], halflen[j]))
+      const double gap = joint_gap(e);
+      if (gap > GAP_TOL * std::max(halflen[i], halflen[j]))
         error->one(FLERR, fmt::format("Fix fiber/joint: joint {} -> {} is open by {} (the + end of {} must meet "
-                                      "the - end of {})", atom->tag[i], atom->tag[j], gap.norm(), atom->tag[i],
+                                      "the - end of {})", atom->tag[i], atom->tag[j], gap, atom->tag[i],
                                       atom->tag[j]));
     }
+}
+
+/* the gap of the joint between the entries e and e + 1 of a chain of the
+   list, at the current positions of the atoms and their ghosts */
+
+double FixFiberJoint::joint_gap(int e) const
+{
+  double **x = atom->x, **quat = AtomVecFiberSeg::quat_of(atom);
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom);
+  const int i = list.atom[e], j = list.atom[e + 1];
+  return ((unwrapped(x[i], domain->h, list.image[e]) + halflen[i] * FiberNumerics::quat_axis(quat[i])) -
+          (unwrapped(x[j], domain->h, list.image[e + 1]) - halflen[j] * FiberNumerics::quat_axis(quat[j])))
+      .norm();
+}
+
+/* the largest joint gap of this rank's chains relative to the half-length
+   (ghosts must be current): the drift the next projection will close */
+
+double FixFiberJoint::local_max_gap() const
+{
+  const double *halflen = AtomVecFiberSeg::halflen_of(atom);
+  double gmax = 0.0;
+  for (int c = 0; c < list.size(); c++)
+    for (int e = list.first[c]; e + 1 < list.first[c + 1]; e++)
+      gmax = std::max(gmax, joint_gap(e) / std::max(halflen[list.atom[e]], halflen[list.atom[e + 1]]));
+  return gmax;
 }
 
 /* the rest rotation q_prev^* q of every joint: from the configuration where

@@ -51,11 +51,13 @@ class FixFiberJoint : public Fix {
   bool hinges_implicit() const { return implicit; }
   // the solve reports its joint diagnostics of this rank's fibers
   void record_solve(double gap_before, double residual, double psi, bool projected);
+  double local_max_gap() const;
   // per local atom: x - centroid of its fiber in the fiber's unwrapped frame
   // (MODEL.md 5.4 term b), for jointed segments; computed now
   double **centroid_offsets();
 
  private:
+  double joint_gap(int e) const;
   enum { SEFF, KAPPA, EI, RIGID };
   int stiff_mode;
   double stiff_value, twist_ratio;

@@ -3,8 +3,10 @@
 import math
 import os
 import random
+import shutil
 import subprocess
 import sys
+import tempfile
 
 BUILD = os.environ.get("FIBER_BUILD_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "build"))
 LMP = os.path.join(BUILD, "lmp_fiber")
@@ -56,6 +58,13 @@ class Results:
     def __init__(self):
         self.passed = 0
         self.failed = 0
+        self.scratch = []
+
+    def workdir(self, prefix):
+        """A scratch directory, removed by finish() when every check passed (kept for a look otherwise)."""
+        d = tempfile.mkdtemp(prefix=prefix)
+        self.scratch.append(d)
+        return d
 
     def check(self, ok, name, detail=""):
         if ok:
@@ -67,4 +76,9 @@ class Results:
 
     def finish(self):
         print("%d passed, %d failed" % (self.passed, self.failed))
+        for d in self.scratch:
+            if self.failed:
+                print("kept for inspection: %s" % d)
+            else:
+                shutil.rmtree(d, ignore_errors=True)
         sys.exit(1 if self.failed else 0)

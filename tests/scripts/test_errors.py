@@ -4,7 +4,6 @@ was wrong (lmp_fiber run as a subprocess: LAMMPS exits on error). Also the
 three ways to get the styles: start-up registration, 'plugin load', and
 re-registration after 'clear'."""
 import os
-import tempfile
 
 from fibertest import BUILD, Results, run_lmp
 
@@ -106,6 +105,11 @@ CASES += [
      "use pair_style fiber/friction alone"),
     ("substep with a force fix", None, PAIR + "pair_coeff * * 1 20 5\nfix push all addforce 1 0 0\n"
      "fix move all fiber/inertialess eta0 1 scheme heun substep 2\nrun 0\n", "fix push (addforce) adds forces"),
+    ("drift 0", None, "fix move all fiber/inertialess eta0 1 substep 2 drift 0\n", "drift 0 is not allowed"),
+    ("drift without substep", None, "fix move all fiber/inertialess eta0 1 drift 5e-4\n",
+     "drift takes a step again in sub-steps and needs the keyword substep"),
+    ("drift without joints", None, PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme heun "
+     "substep 2 drift 5e-4\nrun 0\n", "needs scheme heun (this fix has heun) and a fix fiber/joint (there is none)"),
 ]
 
 WRONG_STYLE = [
@@ -135,6 +139,8 @@ JHEAD = "units lj\natom_style fiberseg\nbond_style zero\nread_data {data}\nbond_
 EULER = "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
 JOINT_CASES = [
     ("joint without integrator", "fix j all fiber/joint kappa 1\nrun 0\n", "needs fix fiber/inertialess"),
+    ("drift with euler", PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme euler substep 2 "
+     "drift 5e-4\nfix j all fiber/joint kappa 1\nrun 0\n", "needs scheme heun (this fix has euler)"),
     ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1 scheme ab2\nfix j all fiber/joint kappa 1\nrun 0\n",
      "hinges implicit needs fix fiber/inertialess scheme heun or euler"),
     ("no stiffness", EULER + "fix j all fiber/joint twist 0.5\n", "needs a stiffness: seff, kappa, ei or rigid"),
@@ -186,7 +192,7 @@ def expect_error(res, name, script, expected, d, env=None, nprocs=1):
 
 def main():
     res = Results()
-    d = tempfile.mkdtemp(prefix="fiber_err_")
+    d = res.workdir("fiber_err_")
     for name, atoms, body, expected in CASES:
         data = write_data(d, atoms or GOOD_ATOM)
         expect_error(res, name, HEAD.format(data=data) + body, expected, d)

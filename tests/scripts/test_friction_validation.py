@@ -21,7 +21,6 @@ import math
 import os
 import subprocess
 import sys
-import tempfile
 
 from fibertest import Results, quat_from_axis, run_lmp
 
@@ -211,7 +210,7 @@ def fig5(res, base):
 
 def main():
     res = Results()
-    base = tempfile.mkdtemp(prefix="fiber_fricval_")
+    base = res.workdir("fiber_fricval_")
     parts = sys.argv[1:] or ["stability", "fig4", "fig5"]
     if "stability" in parts:
         stability(res, base)

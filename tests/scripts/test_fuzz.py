@@ -17,7 +17,6 @@ import random
 import re
 import subprocess
 import sys
-import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fibertest import LMP, Results  # noqa: E402
@@ -175,7 +174,7 @@ def main():
     a = ap.parse_args()
     rng = random.Random(a.seed)
     res = Results()
-    work = tempfile.mkdtemp(prefix="fiber_fuzz_")
+    work = res.workdir("fiber_fuzz_")
     cases = [("base", READER.format(data="data.base"), None)]
     for k in range(a.data):
         cases.append((f"data{k:03d}", READER.format(data="data.mut"), mutate_data(rng, BASE_DATA)))

@@ -6,7 +6,6 @@ periodic boundaries (fix deform xz, remap v, flips)."""
 import os
 import subprocess
 import sys
-import tempfile
 
 from fibertest import Results, run_lmp, write_rods
 
@@ -119,15 +118,17 @@ dump_modify d sort id format float %.17g
 run 200
 """
 
-# the same floc with sub-steps at a low threshold (1 e-fold): of the 200
-# steps ~75 are sub-stepped, ~10 of them only after heun's predictor found
-# the contacts faster than the step's start (the step is taken again). The
-# decisions and every sub-step's force evaluation, solve and box are global;
-# the sub-stepped and taken-again counts (f_move[15], f_move[17]) are in the
-# compared output
+# the same floc with sub-steps at a low threshold (1 e-fold) and a low bound
+# of the joint drift (2e-5 l): of the 200 steps ~75 are sub-stepped, ~10 of
+# them only after heun's predictor found the contacts faster than the
+# step's start, some because the whole step left a joint open by more than
+# the bound (measured on the joints of every rank, with ghosts across ranks
+# and the sheared boundary); such steps are taken again. The decisions and
+# every sub-step's force evaluation, solve and box are global; the counts
+# (f_move[15], f_move[17], f_move[18]) are in the compared output
 FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
-                            "fix move all fiber/inertialess eta0 1.0 substep 1\n").replace(
-    "f_move[10] file stress.txt", "f_move[10] f_move[15] f_move[17] file stress.txt")
+                            "fix move all fiber/inertialess eta0 1.0 substep 1 drift 2e-5\n").replace(
+    "f_move[10] file stress.txt", "f_move[10] f_move[15] f_move[17] f_move[18] file stress.txt")
 
 
 def write_fibers(path, nl3=3):
@@ -194,7 +195,7 @@ def run_scene(res, base, scene, script, prepare):
 
 def main():
     res = Results()
-    base = tempfile.mkdtemp(prefix="fiber_mpi_")
+    base = res.workdir("fiber_mpi_")
     out = run_scene(res, base, "rods", SCRIPT, lambda d: write_rods(os.path.join(d, "rods.data"), 60, 12.0, 0.05, 1.0, seed=7))
     compare(res, "rods", out, 12.0)
     out = run_scene(res, base, "contacts", CONTACTS,
@@ -261,9 +262,10 @@ def main():
                         lambda d: os.symlink(os.path.join(floc_dir, "floc.restart"), os.path.join(d, "floc.restart")))
         compare(res, "floc-substep", out, 20.0)
         for np, (traj, sig) in sorted(out.items()):
-            res.check(0 < sig[-1][8] < 200 and sig[-1][9] > 0,
-                      "floc-substep on %d ranks: some steps sub-stepped, some of them after the predictor, "
-                      "the others whole" % np, "%g sub-stepped steps, %g after the predictor" % (sig[-1][8], sig[-1][9]))
+            res.check(0 < sig[-1][8] < 200 and sig[-1][9] > 0 and sig[-1][10] > 0,
+                      "floc-substep on %d ranks: some steps sub-stepped, some of them after the predictor, some "
+                      "for their joints' drift, the others whole" % np,
+                      "%g sub-stepped steps, %g after the predictor, %g for drift" % (sig[-1][8], sig[-1][9], sig[-1][10]))
             check_joint_gaps(res, base, "floc-substep", np)
     res.finish()
 
