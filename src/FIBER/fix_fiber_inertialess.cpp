@@ -90,7 +90,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
         drift_bound = utils::numeric(FLERR, val, false, lmp);
         if (!(drift_bound > 0.0))
           error->all(FLERR, fmt::format("Fix fiber/inertialess drift {} is not allowed; give no (the default) or "
-                                        "the largest joint gap a whole heun step may leave, relative to the "
+                                        "the largest joint gap a heun step may leave, relative to the "
                                         "segment half-length, > 0, e.g. 5e-4", val));
       }
     } else if (key == "reneighbor") {
@@ -197,7 +197,7 @@ void FixFiberInertialess::init()
   choose_scheme();
   if (substep_efolds > 0.0) check_substep_forces();
   if (drift_bound > 0.0 && (scheme != HEUN || !joint))
-    error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a whole heun step leaves: it needs "
+    error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a heun step leaves: it needs "
                                   "scheme heun (this fix has {}) and a fix fiber/joint{}",
                                   scheme == EULER ? "euler" : scheme == AB2 ? "ab2" : "heun",
                                   joint ? "" : " (there is none)"));
@@ -447,10 +447,9 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
       const double parts = drift_bound > 0.0 && drift_global > drift_bound
           ? std::ceil(std::sqrt(drift_global / drift_bound)) : 1.0;
       if (late > substep_efolds || parts > 1.0) {
-        restore_step_start();
-        substep(late, parts);
+        restore_start(0.0);
         if (late > substep_efolds) substep_late++;
-        else substep_drift++;
+        substep(late, parts, !(late > substep_efolds));
       }
     }
     check_reneighbor();

@@ -47,7 +47,7 @@ class FixFiberInertialess : public Fix {
     SUBSTEPPED,          // steps of this run taken in sub-steps
     SUBSTEP_STALE,       // ...of them, steps whose sub-steps passed the lists' half-skin bound
     SUBSTEP_LATE,        // ...of them, steps taken again in sub-steps after heun's predictor
-    SUBSTEP_DRIFT,       // ...of them, steps taken again in sub-steps for their joints' drift (keyword drift)
+    SUBSTEP_DRIFT,       // steps with a (sub-)step taken again for its joints' drift (keyword drift)
     NOUTPUT = SUBSTEP_DRIFT
   };
 
@@ -141,16 +141,18 @@ class FixFiberInertialess : public Fix {
   bigint substep_stale;     // ...whose sub-steps went past the lists' half-skin bound
   bigint substep_late;      // ...that heun's predictor sent back to be sub-stepped
   // keyword drift: the largest joint gap relative to the half-length that a
-  // whole heun step may leave for the next projection to close (MODEL.md
-  // 7.3b), 0 for no bound; drift_global: that gap after the last whole step
+  // heun step or sub-step may leave for the next projection to close
+  // (MODEL.md 7.3b), 0 for no bound; drift_global: that gap after the last
+  // one measured
   double drift_global, drift_bound;
   bigint substep_drift;
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
   double local_efolds() const;
   double global_efolds() const;
+  double local_drift();
   double late_estimates();
-  void substep(double efolds, double min_parts = 1.0);
-  void restore_step_start();
+  void substep(double efolds, double min_parts = 1.0, bool for_drift = false);
+  void restore_start(double frac);
   void substep_forces();
   void check_substep_forces();
   void box_state(double *b) const;

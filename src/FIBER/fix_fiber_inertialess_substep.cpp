@@ -83,19 +83,23 @@ double FixFiberInertialess::global_efolds() const
   return all;
 }
 
-/* after a whole heun step: the e-folds of its predictor's solve
-   (global_efolds) and, with the keyword drift, into drift_global the largest
-   joint gap it left (ghosts brought to the step's end first), in one
-   reduction */
+/* with the keyword drift: the largest joint gap a (sub-)step left, ghosts
+   brought to its end first; 0 without */
+
+double FixFiberInertialess::local_drift()
+{
+  if (!(drift_bound > 0.0)) return 0.0;
+  comm->forward_comm();
+  return joint->local_max_gap();
+}
+
+/* after a whole heun step or a sub-step: the e-folds of its last solve
+   (global_efolds) and, into drift_global, the largest joint gap it left
+   (local_drift), in one reduction */
 
 double FixFiberInertialess::late_estimates()
 {
-  double gap = 0.0;
-  if (drift_bound > 0.0) {
-    comm->forward_comm();
-    gap = joint->local_max_gap();
-  }
-  const double mine[2] = {local_efolds(), gap};
+  const double mine[2] = {local_efolds(), local_drift()};
   double all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
   drift_global = all[1];
@@ -103,9 +107,10 @@ double FixFiberInertialess::late_estimates()
 }
 
 /* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its
-   start; min_parts: at least that many (the joint drift estimate) */
+   start; min_parts: at least that many; for_drift: the whole step is taken
+   again for the gap it left at its joints (keyword drift) */
 
-void FixFiberInertialess::substep(double efolds, double min_parts)
+void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drift)
 {
   const double dt = update->dt;
   box_state(box_start);
@@ -122,6 +127,8 @@ void FixFiberInertialess::substep(double efolds, double min_parts)
   // holds, so that an event that starts within the step is resolved
   double planned = min_parts;
   bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
+  bool redone = for_drift;    // the step, or a sub-step, was taken again for its joints' drift
+  bool retaking = false;      // the sub-step now taken is such a second try
   while (t < 1.0) {
     if (++m > MAX_SUBSTEPS)
       error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} would need more than {} sub-steps to keep the "
@@ -144,6 +151,19 @@ void FixFiberInertialess::substep(double efolds, double min_parts)
     const double t_end = parts > 1.0 ? t + h / dt : 1.0;
     if (scheme == HEUN) heun_step(t_end);
     else euler_step(t_end);
+    if (drift_bound > 0.0 && scheme == HEUN) {
+      // a sub-step that left a joint open by more than the bound is taken
+      // again (once) from its start, which heun_step kept, in
+      // ceil(sqrt(gap/d)) parts
+      late_estimates();
+      if (drift_global > drift_bound && !retaking) {
+        restore_start(t);
+        planned = std::ceil(std::sqrt(drift_global / drift_bound)) * parts;
+        redone = retaking = true;
+        continue;
+      }
+    }
+    retaking = false;
     t = t_end;
     // the lists are rebuilt between steps only: past LAMMPS's half-skin
     // bound, a pair that came from beyond the skin could be missing from
@@ -162,12 +182,14 @@ void FixFiberInertialess::substep(double efolds, double min_parts)
   dtv = dt;
   last_substeps = m;
   substepped++;
+  if (redone) substep_drift++;
 }
 
-/* back to the start of a whole heun step (the state heun_step kept, the
-   box of box_start), to take it again in sub-steps */
+/* back to the start of the last heun (sub-)step, the state heun_step kept,
+   at the fraction frac of the step (the box of box_start for 0), to take it
+   again in sub-steps */
 
-void FixFiberInertialess::restore_step_start()
+void FixFiberInertialess::restore_start(double frac)
 {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   double **quat = AtomVecFiberSeg::quat_of(atom);
@@ -182,7 +204,8 @@ void FixFiberInertialess::restore_step_start()
     }
     for (int k = 0; k < 4; k++) quat[i][k] = s0[9 + k];
   }
-  put_box(box_start);
+  if (frac > 0.0) set_box(frac);
+  else put_box(box_start);
 }
 
 /* forces and torques at a sub-step's start: pair fiber/friction, the only
