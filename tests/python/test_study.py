@@ -125,6 +125,22 @@ def test_substep_reaches_the_input_and_the_header():
 
 
 @test
+def test_drift_reaches_the_input_and_the_header():
+    out = os.path.join(TMP, "drift")
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
+               "--drift", "5e-4", "--out", out])
+    check("a study with --substep 2 --drift 5e-4 runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
+    with open(os.path.join(out, "fig6_substep2_drift0.0005", "u_mu5_s1", "in.part0")) as f:
+        text = f.read()
+    check("the point's fix fiber/inertialess has substep 2 drift 0.0005",
+          "fix             move all fiber/inertialess eta0 1.0 substep 2 drift 0.0005\n" in text)
+    head, _ = read_csv(os.path.join(out, "fig6_substep2_drift0.0005.csv"))
+    check("the CSV header names the drift bound", any("substep 2 drift 0.0005" in h for h in head), "\n".join(head))
+    r = study(["fig6", "--quick", "--drift", "5e-4"])
+    check("--drift without --substep is refused (exit 2)", r.returncode == 2 and "--drift" in r.stderr, r.stderr[-300:])
+
+
+@test
 def test_a_figure_finds_the_other_sub_step_setting_beside_it():
     out = os.path.join(TMP, "variants")
     cols = ["theta_eq", "eta_sp"]

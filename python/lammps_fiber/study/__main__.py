@@ -55,6 +55,10 @@ def _parser():
                     help="take the steps in which a contact's normal force would change by more than E "
                          "e-folds in sub-steps (fix fiber/inertialess substep; default: whole steps); "
                          "2 keeps the helix flocs running at dt gdot 0.004 (bench/README.md); writes FIG_substepE.*")
+    ap.add_argument("--drift", type=float, metavar="D",
+                    help="with --substep: take a step again in sub-steps when it leaves a joint open by more "
+                         "than D segment half-lengths (fix fiber/inertialess drift; 5e-4 keeps the helix flocs' "
+                         "joint gaps below 1e-3, bench/README.md); writes FIG_substepE_driftD.*")
     ap.add_argument("--window-from", dest="window_from", type=float,
                     help="averaging window starts at this fraction of the strain at the earliest "
                          "(default 1/3, --quick 1/2; later if the steady state starts later)")
@@ -95,7 +99,10 @@ def main(argv=None):
     study = get_study(a.fig)
     if a.substep is not None and not a.substep > 0:
         ap.error(f"--substep {a.substep:g}: give e-folds > 0")
+    if a.drift is not None and not (a.drift > 0 and a.substep):
+        ap.error(f"--drift {a.drift:g}: give a bound > 0, together with --substep (it takes steps again in sub-steps)")
     opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
+                   drift=a.drift,
                    jobs=a.jobs, out=a.out, resume=a.resume, overwrite=a.overwrite,
                    exe=os.path.abspath(exe) if exe else None, only=a.only,
                    window_from=a.window_from, checkpoint=a.checkpoint, plot=not a.no_plot,

@@ -30,6 +30,7 @@ class Options:
     dt: float = None              # None: DEFAULT_DT (suspensions)
     friction: str = "loaded"      # friction range, scene.FRICTION_RANGES
     substep: float = None         # fix fiber/inertialess substep; None: whole steps
+    drift: float = None           # fix fiber/inertialess drift (with substep); None: no bound
     jobs: int = 1
     out: str = None
     resume: bool = False
@@ -91,10 +92,12 @@ class Study:
 
     def tag(self, opts):
         """Output name: FIG, with _friction_gap for friction out to the gap
-        cutoff and _substep<E> for sub-steps (--substep E): each variant has
-        its own points, CSV and figure beside the others."""
+        cutoff, _substep<E> for sub-steps (--substep E) and _drift<D> for
+        their joint-drift bound (--drift D): each variant has its own
+        points, CSV and figure beside the others."""
         return (self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
-                + (f"_substep{opts.substep:g}" if opts.substep else ""))
+                + (f"_substep{opts.substep:g}" if opts.substep else "")
+                + (f"_drift{opts.drift:g}" if opts.drift else ""))
 
     def checkpoint(self, opts):
         if opts.checkpoint is not None:
@@ -105,7 +108,7 @@ class Study:
     def suspension(self, opts, name, params, com=None, **scene):
         """A suspension point with this study's strain, dt and friction range.
         com: strain between samples of the fiber centres (default 1, quick 0.5)."""
-        sc = SuspensionScene(friction=opts.friction, substep=opts.substep, **scene)
+        sc = SuspensionScene(friction=opts.friction, substep=opts.substep, drift=opts.drift, **scene)
         if com is None:
             com = 0.5 if opts.quick else 1.0
         params = dict(params)

@@ -258,7 +258,8 @@ def run_study(study, opts, progress=None):
              f"averages over strain >= max({opts.avg_from:.3g} x strain, MSER start of eta_sp)"
              f"; steady = 1 where MSER finds steady state before the window",
              f"friction range: {opts.friction} ({'a h < 5, h < b/4: pair_style fiber/friction default' if opts.friction == 'loaded' else 'friction out to the gap cutoff h_c = b: friction_cutoff b'})",
-             f"sub-steps: {f'fix fiber/inertialess substep {opts.substep:g}' if opts.substep else 'none (whole steps)'}",
+             f"sub-steps: {f'fix fiber/inertialess substep {opts.substep:g}' if opts.substep else 'none (whole steps)'}"
+             f"{f' drift {opts.drift:g} (jointed fibers)' if opts.drift else ''}",
              CONTACTS, ERRORS,
              f"LAMMPS loop time per strain unit: {min(cost):.3g} - {max(cost):.3g} s "
              f"(this machine)"]

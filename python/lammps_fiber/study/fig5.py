@@ -43,7 +43,7 @@ class Fig5(Study):
         rows = tables[0].rows
         th = [r["theta_eq"] for r in rows]
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
-        own = f"substep {opts.substep:g}" if opts.substep else "whole steps"
+        own = (f"substep {opts.substep:g}" + (f" drift {opts.drift:g}" if opts.drift else "")) if opts.substep else "whole steps"
         ax.errorbar(th, [r["eta_sp"] for r in rows], yerr=[r["eta_sp_err"] for r in rows],
                     marker="o", capsize=3, color="C0", label=f"FIBER, {own}")
         def mark_flocs(table):

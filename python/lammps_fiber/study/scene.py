@@ -56,6 +56,7 @@ class SuspensionScene:
     friction: str = "loaded"     # friction range, FRICTION_RANGES
     min_gap: float = 0.5         # smallest initial surface gap, in radii b
     substep: float = None        # fix fiber/inertialess substep (e-folds); None: whole steps
+    drift: float = None          # fix fiber/inertialess drift (with substep); None: no bound
     snapshots: bool = False      # dump the segments (render recipe) at every checkpoint
     kind: str = field(default="suspension", init=False)
 
@@ -69,6 +70,8 @@ class SuspensionScene:
             raise ValueError("jointed fibers need seff")
         if self.substep is not None and not self.substep > 0:
             raise ValueError(f"substep {self.substep!r} is not allowed; give e-folds > 0 or None")
+        if self.drift is not None and not (self.drift > 0 and self.substep):
+            raise ValueError(f"drift {self.drift!r} is not allowed; give a bound > 0 together with substep, or None")
 
     @property
     def length(self):
@@ -123,7 +126,8 @@ class SuspensionScene:
                   f"pair_coeff      * * scaled 900 20 {self.mu_s:g} 0.0",
                   "fix             flow all deform 1 xz erate 1.0 remap v flip yes",
                   "fix             move all fiber/inertialess eta0 1.0"
-                  + (f" substep {self.substep:g}" if self.substep else "")]
+                  + (f" substep {self.substep:g}" if self.substep else "")
+                  + (f" drift {self.drift:g}" if self.drift and self.nseg > 1 else "")]
         if self.nseg > 1:
             lines.append(f"fix             joint all fiber/joint seff {self.seff:g}")
             dtheta, jgap = "f_joint[1]", "f_joint[3]"
@@ -168,7 +172,8 @@ class SuspensionScene:
         return (f"N_seg {self.nseg}, r_p {self.rp:g}, theta_eq {self.theta:g}, phi_eq {self.phi:g}, "
                 f"{conc} ({self.n_fibers} fibers, zeta {self.zeta:g}), {stiff}, mu_s {self.mu_s:g}, "
                 f"friction {self.friction}, seed {self.seed}"
-                + (f", substep {self.substep:g}" if self.substep else ""))
+                + (f", substep {self.substep:g}" if self.substep else "")
+                + (f", drift {self.drift:g}" if self.drift and self.nseg > 1 else ""))
 
     def to_dict(self):
         d = asdict(self)
