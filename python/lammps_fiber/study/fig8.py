@@ -8,7 +8,7 @@ have to be digitised from the original); the figure marks the paper's
 statements about them instead."""
 
 from .base import Study, Table
-from .report import finish_figure, setup_matplotlib
+from .report import finish_figure, setup_matplotlib, sub_step_variants
 from .rows import columns, combine
 
 SYSTEMS = {"rigid": ("rigid rods (N_seg 1)", 1, 0.0, None),
@@ -62,6 +62,20 @@ class Fig8(Study):
             ax.errorbar([r["nl3"] for r in rr], [r["eta_sp"] for r in rr],
                         yerr=[r["eta_sp_err"] for r in rr], marker="os^"[k], color=f"C{k}",
                         capsize=3, label=label)
+        # the points run with the other sub-step setting, where their CSV lies
+        # beside this figure (U 0.1 at nL^3 40 needs sub-steps)
+        for label, other in sub_step_variants(path, self.name):
+            for k, sysname in enumerate(SYSTEMS):
+                rr = sorted((r for r in other if r["system"] == sysname), key=lambda r: r["nl3"])
+                if not rr:
+                    continue
+                ax.errorbar([r["nl3"] for r in rr], [r["eta_sp"] for r in rr], yerr=[r["eta_sp_err"] for r in rr],
+                            marker="os^"[k], ls="none", mfc="none", color=f"C{k}", capsize=3,
+                            label=f"{SYSTEMS[sysname][0]}, {label}")
+                if "rigid" in by:
+                    cs = [r for r in rr if r["nl3"] in by["rigid"]]
+                    bx.plot([r["nl3"] for r in cs], [r["eta_sp"] / by["rigid"][r["nl3"]]["eta_sp"] for r in cs],
+                            "os^"[k], mfc="none", color=f"C{k}", label=f"{SYSTEMS[sysname][0]} / rigid, {label}")
         ax.set_yscale("log")
         ax.set_xlabel(r"$nL^3$")
         ax.set_ylabel(r"$\eta_{sp}$")

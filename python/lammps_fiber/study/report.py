@@ -71,7 +71,7 @@ def sub_step_variants(png_path, name):
     """The tables of study 'name' run with the other sub-step setting and
     lying beside png_path (OUT/name.csv, OUT/name_substep<E>.csv, not the one
     being drawn): [(label, rows)], rows as dicts of floats, for figures that
-    show both."""
+    show both; label columns stay text."""
     import glob
     out = os.path.dirname(os.path.abspath(png_path))
     own = os.path.splitext(os.path.basename(png_path))[0]
@@ -85,8 +85,15 @@ def sub_step_variants(png_path, name):
         # tables written before --substep existed have no such line: whole steps
         line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: none")
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
-        found.append((label, [{k: float(v) for k, v in r.items()} for r in rows]))
+        found.append((label, [{k: _number_or_text(v) for k, v in r.items()} for r in rows]))
     return found
+
+
+def _number_or_text(v):
+    try:
+        return float(v)
+    except ValueError:
+        return v    # a label column (e.g. fig8's system)
 
 
 def combine_seeds(items, key, value):
