@@ -39,85 +39,133 @@ using MatMap = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 
 using VecMap = Eigen::Map<Eigen::VectorXd>;
 }    // namespace
 
-// the Schur complement of a large cluster: S over all candidate rows,
-// assembled once per solve and put in a fill-reducing order (AMD, once per
-// solve: the passes only remove rows, and the order of the rest stays good)
-// as an upper triangle by columns; per pass the active rows of it, in the
-// same order, and their factor
+// the Schur complement of a large cluster: its rows put in a fill-reducing
+// order first (AMD on the contacts, from which contacts share a fiber or an
+// unjointed body: the pattern of S is known before its values; the order of
+// the last solve is kept while that pattern is unchanged), then S over all
+// candidate rows assembled once per solve straight into an upper triangle
+// by positions (the passes only remove rows, and the order of the rest stays
+// good); per pass the active rows of it, in the same order, and their factor
 struct ClusterSolver::SchurWork {
-  std::vector<Eigen::Triplet<double>> t;
-  Sparse S;                       // lower triangle, rows in their own order
+  struct Entry {                  // one contribution to S at positions i <= j
+    int i, j;
+    double v;
+  };
+  std::vector<Entry> t;           // in the order of assembly
+  int nr = 0;
   std::vector<int> rank;          // position of each row in the fill-reducing order
   std::vector<int> Pp, Pi;        // upper triangle by position, columns sorted
   std::vector<double> Px;
-  std::vector<int> bucket_col;    // workspace of set_order
-  std::vector<double> bucket_val;
+  std::vector<int> start, at;     // workspace of assemble
+  std::vector<Entry> bucket;
   std::vector<int> compact, Ap, Ai;    // active rows: index by position; their upper triangle
   std::vector<double> Ax;
   SparseLDLT ldl;
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
-  std::vector<int> row_contact, row_start;           // contact of each row; rows of each contact
-  std::vector<Eigen::Triplet<double>> ct;
-  Sparse contact_pattern;
-  void set_order();
+  std::vector<int> row_start;                        // rows of each contact
+  std::vector<int> group_start, group_contacts, mark;    // contacts of each fiber (or unjointed body)
+  Sparse contact_pattern;                            // lower triangle of the contact graph
+  std::vector<int> kept_outer, kept_inner, kept_order;    // the last ordering and its pattern
+  void set_order(int nc, const std::vector<int> &contact_groups);
+  void add(int r, int q, double v) { t.push_back({std::min(rank[r], rank[q]), std::max(rank[r], rank[q]), v}); }
+  void assemble();
   void active_times(const double *x, double *out) const;    // S_AA x
 };
 
-void ClusterSolver::SchurWork::set_order()
+void ClusterSolver::SchurWork::set_order(int nc, const std::vector<int> &contact_groups)
 {
-  // AMD on the contacts (the rows of a contact have one pattern: a third of
-  // the graph), the rows of each contact together in that order
-  const int nr = static_cast<int>(S.rows()), nc = row_start.empty() ? 0 : static_cast<int>(row_start.size()) - 1;
-  ct.clear();
-  for (int q = 0; q < nr; q++)
-    for (Sparse::InnerIterator it(S, q); it; ++it) ct.emplace_back(row_contact[it.row()], row_contact[q], 1.0);
-  contact_pattern.resize(nc, nc);
-  contact_pattern.setFromTriplets(ct.begin(), ct.end());
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
-  Eigen::AMDOrdering<int> amd;
-  amd(contact_pattern, pinv);    // on the pattern of C + C^T; contact pinv(k) is k-th
+  // contact c touches groups contact_groups[2c], [2c + 1] (a fiber, or an
+  // unjointed body; the same twice when both sides are in one): two contacts
+  // couple in S when they share a group (through the body's mobility or the
+  // fiber's joints). The lower triangle of that graph, columns sorted
+  int ng = 0;
+  for (const int g : contact_groups) ng = std::max(ng, g + 1);
+  group_start.assign(ng + 1, 0);
+  for (int c = 0; c < nc; c++) {
+    if (contact_groups[2 * c] < 0) continue;
+    group_start[contact_groups[2 * c] + 1]++;
+    if (contact_groups[2 * c + 1] != contact_groups[2 * c]) group_start[contact_groups[2 * c + 1] + 1]++;
+  }
+  for (int g = 0; g < ng; g++) group_start[g + 1] += group_start[g];
+  group_contacts.resize(group_start[ng]);
+  at.assign(group_start.begin(), group_start.end() - 1);
+  for (int c = 0; c < nc; c++) {    // each group's contacts ascending
+    if (contact_groups[2 * c] < 0) continue;
+    group_contacts[at[contact_groups[2 * c]]++] = c;
+    if (contact_groups[2 * c + 1] != contact_groups[2 * c]) group_contacts[at[contact_groups[2 * c + 1]]++] = c;
+  }
+  std::vector<int> &outer = start, &inner = at;
+  outer.assign(nc + 1, 0);
+  inner.clear();
+  mark.assign(nc, -1);
+  for (int c = 0; c < nc; c++) {
+    const size_t from = inner.size();
+    for (int side = 0; side < 2 && contact_groups[2 * c] >= 0; side++) {
+      const int g = contact_groups[2 * c + side];
+      if (side == 1 && g == contact_groups[2 * c]) break;
+      for (int k = group_start[g + 1] - 1; k >= group_start[g] && group_contacts[k] >= c; k--)
+        if (mark[group_contacts[k]] != c) {
+          mark[group_contacts[k]] = c;
+          inner.push_back(group_contacts[k]);
+        }
+    }
+    std::sort(inner.begin() + from, inner.end());
+    outer[c + 1] = static_cast<int>(inner.size());
+  }
+  if (outer != kept_outer || inner != kept_inner) {
+    kept_outer = outer;
+    kept_inner = inner;
+    contact_pattern.resize(nc, nc);
+    contact_pattern.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), contact_pattern.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), contact_pattern.innerIndexPtr());
+    std::fill(contact_pattern.valuePtr(), contact_pattern.valuePtr() + inner.size(), 1.0);
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+    Eigen::AMDOrdering<int> amd;
+    amd(contact_pattern, pinv);    // on the pattern of C + C^T; contact pinv(k) is k-th
+    kept_order.assign(pinv.indices().data(), pinv.indices().data() + nc);
+  }
+  // the rows of each contact together, in that order
   rank.resize(nr);
   for (int k = 0, pos = 0; k < nc; k++) {
-    const int c = pinv.indices()[k];
+    const int c = kept_order[k];
     for (int r = row_start[c]; r < row_start[c + 1]; r++) rank[r] = pos++;
   }
   friction_diag.resize(nr);
   for (int r = 0; r < nr; r++) friction_diag[rank[r]] = friction_row[r];
-  // upper triangle by positions: entry (r, q) goes to column max(rank r,
-  // rank q), row min(..); entries are first bucketed by that row, so that
-  // each column fills in ascending rows
-  const int nz = static_cast<int>(S.nonZeros());
-  std::vector<int> &start = compact, &at = Ap;
+}
+
+void ClusterSolver::SchurWork::assemble()
+{
+  // the contributions sorted by column and, within it, by row (two stable
+  // counting sorts: by row, then by column), repeated entries summed in the
+  // order they were added
+  const int nt = static_cast<int>(t.size());
   start.assign(nr + 1, 0);
-  Pp.assign(nr + 1, 0);
-  for (int q = 0; q < nr; q++)
-    for (Sparse::InnerIterator it(S, q); it; ++it) {
-      start[std::min(rank[it.row()], rank[q]) + 1]++;
-      Pp[std::max(rank[it.row()], rank[q]) + 1]++;
-    }
-  for (int k = 0; k < nr; k++) {
-    start[k + 1] += start[k];
-    Pp[k + 1] += Pp[k];
-  }
-  bucket_col.resize(nz);
-  bucket_val.resize(nz);
+  for (const Entry &e : t) start[e.i + 1]++;
+  for (int k = 0; k < nr; k++) start[k + 1] += start[k];
+  bucket.resize(nt);
   at.assign(start.begin(), start.end() - 1);
-  for (int q = 0; q < nr; q++)
-    for (Sparse::InnerIterator it(S, q); it; ++it) {
-      const int a = rank[it.row()], b = rank[q];
-      const int k = at[std::min(a, b)]++;
-      bucket_col[k] = std::max(a, b);
-      bucket_val[k] = it.value();
+  for (const Entry &e : t) bucket[at[e.i]++] = e;
+  start.assign(nr + 1, 0);
+  for (const Entry &e : t) start[e.j + 1]++;
+  for (int k = 0; k < nr; k++) start[k + 1] += start[k];
+  at.assign(start.begin(), start.end() - 1);
+  for (const Entry &e : bucket) t[at[e.j]++] = e;
+  Pp.assign(nr + 1, 0);
+  Pi.clear();
+  Px.clear();
+  for (int j = 0; j < nr; j++) {
+    for (int k = start[j]; k < start[j + 1]; k++) {
+      if (static_cast<int>(Pi.size()) > Pp[j] && Pi.back() == t[k].i) {
+        Px.back() += t[k].v;
+      } else {
+        Pi.push_back(t[k].i);
+        Px.push_back(t[k].v);
+      }
     }
-  Pi.resize(nz);
-  Px.resize(nz);
-  at.assign(Pp.begin(), Pp.end() - 1);
-  for (int i = 0; i < nr; i++)
-    for (int k = start[i]; k < start[i + 1]; k++) {
-      const int p = at[bucket_col[k]]++;
-      Pi[p] = i;
-      Px[p] = bucket_val[k];
-    }
+    Pp[j + 1] = static_cast<int>(Pi.size());
+  }
 }
 
 void ClusterSolver::SchurWork::active_times(const double *x, double *out) const
@@ -429,10 +477,34 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
   const bool sparse_S = nr > schur_dense_max;
   auto &SW = *schur;
   SW.t.clear();
-  if (!sparse_S) S.assign(static_cast<size_t>(nr) * nr, 0.0);
+  if (sparse_S) {
+    // the order first: S's pattern follows from the contacts' fibers
+    const int nc = static_cast<int>(contacts.size());
+    SW.nr = nr;
+    SW.friction_row.resize(nr);
+    SW.row_start.assign(nc + 1, 0);
+    for (int r = 0; r < nr; r++) {    // rows are in the order of their contacts (set_rows)
+      SW.friction_row[r] = !rows[r].normal;
+      SW.row_start[rows[r].contact + 1]++;
+    }
+    for (int c = 0; c < nc; c++) SW.row_start[c + 1] += SW.row_start[c];
+    // a fiber is its chain, an unjointed body its own group; a contact
+    // without rows in none (group -1 is dropped by set_order)
+    const int nchain = nchains;
+    auto group = [&](int s) { return body_chain[s] >= 0 ? body_chain[s] : nchain + s; };
+    contact_group.resize(2 * nc);
+    for (int c = 0; c < nc; c++) {
+      const bool has_rows = SW.row_start[c + 1] > SW.row_start[c];
+      contact_group[2 * c] = has_rows ? group(contacts[c].a) : -1;
+      contact_group[2 * c + 1] = has_rows ? group(contacts[c].b) : -1;
+    }
+    SW.set_order(nc, contact_group);
+  } else {
+    S.assign(static_cast<size_t>(nr) * nr, 0.0);
+  }
   auto add = [&](int r, int q, double v) {    // lower triangle r >= q
     if (r < q) std::swap(r, q);
-    if (sparse_S) SW.t.emplace_back(r, q, v);
+    if (sparse_S) SW.add(r, q, v);
     else S[static_cast<size_t>(r) * nr + q] += v;
   };
   // direct mobility: rows sharing a body (each pair once), found through the
@@ -484,21 +556,7 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
         add(r, q, r == q && q1 != q2 ? -2.0 * v : -v);
       }
   }
-  if (sparse_S) {
-    SW.S.resize(nr, nr);
-    SW.S.setFromTriplets(SW.t.begin(), SW.t.end());
-    const int nc = static_cast<int>(contacts.size());
-    SW.friction_row.resize(nr);
-    SW.row_contact.resize(nr);
-    SW.row_start.assign(nc + 1, 0);
-    for (int r = 0; r < nr; r++) {    // rows are in the order of their contacts (set_rows)
-      SW.friction_row[r] = !rows[r].normal;
-      SW.row_contact[r] = rows[r].contact;
-      SW.row_start[rows[r].contact + 1]++;
-    }
-    for (int c = 0; c < nc; c++) SW.row_start[c + 1] += SW.row_start[c];
-    SW.set_order();
-  }
+  if (sparse_S) SW.assemble();
 }
 
 /* known forces: explicit hinges, kinetic forces of sliding contacts, and

@@ -98,7 +98,8 @@ struct ClusterResult {
 // fiber, from the first joint the row touches); each active-set pass
 // factorises only the active rows of S (dense up to schur_dense_max rows,
 // else sparse LDL^T, fiber_sparse_ldlt.h, in one fill-reducing order of the
-// contacts per solve: AMD), and the joints follow from two solves per fiber.
+// contacts per solve: AMD, kept while the contacts share the same fibers),
+// and the joints follow from two solves per fiber.
 // A contact row is a direction d with the levers r of its two bodies: it
 // asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
 // the body velocities u = M (d, r x d) it causes. Friction rows carry a
@@ -165,6 +166,7 @@ class ClusterSolver {
   int nchains = 0;
   std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;
   std::vector<int> body_row_start, body_rows, body_row_fill, row_seen;    // contact rows of each body
+  std::vector<int> contact_group;    // the two fibers (or unjointed bodies) of each contact
   std::vector<Row> rows;
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-2.0-only
 #include "fiber_sparse_ldlt.h"
 
+#include <algorithm>
+
 namespace FiberNumerics {
 
 /* elimination tree and the number of entries of each column of L: row k of
@@ -30,8 +32,17 @@ void SparseLDLT::analyze(const int *Ap, const int *Ai)
 
 bool SparseLDLT::factor(int size, const int *Ap, const int *Ai, const double *Ax)
 {
+  // the pattern of the last call again (the heun predictor's first pass
+  // often repeats the first solve's last): its tree and counts stand
+  const bool same = size == n && !Lp.empty() && kept_p.size() == static_cast<size_t>(size) + 1 &&
+      std::equal(Ap, Ap + size + 1, kept_p.begin()) && std::equal(Ai, Ai + Ap[size], kept_i.begin(), kept_i.end());
   n = size;
-  analyze(Ap, Ai);
+  if (!same) {
+    analyze(Ap, Ai);
+    kept_p.assign(Ap, Ap + n + 1);
+    kept_i.assign(Ai, Ai + Ap[n]);
+  }
+
   D.resize(n);
   y.assign(n, 0.0);
   pattern.resize(n);

@@ -28,6 +28,7 @@ class SparseLDLT {
  private:
   int n = 0;
   std::vector<int> parent, count, flag, pattern, Lp, Li;
+  std::vector<int> kept_p, kept_i;    // the pattern analyze() last saw
   std::vector<double> Lx, D, y;
   void analyze(const int *Ap, const int *Ai);
 };
