@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-2.0-only
-// SparseLDLT (fiber_sparse_ldlt.h) against Eigen's dense Cholesky, and its
-// refusal of matrices that are not positive definite.
+// SparseLDLT (fiber_sparse_ldlt.h) against Eigen's dense Cholesky, with and
+// without its dense tail, and its refusal of matrices that are not positive
+// definite.
 #include "fiber_sparse_ldlt.h"
 
 #include <Eigen/Cholesky>
@@ -91,4 +92,52 @@ TEST(SparseLDLT, RefusesIndefiniteAndSingular)
   Z(0, 0) = 1.0;    // rows 1, 2 empty: zero pivots
   upper_columns(Z, Ap, Ai, Ax);
   EXPECT_FALSE(ldl.factor(3, Ap.data(), Ai.data(), Ax.data()));
+}
+
+// the dense tail: all sparse (dense_speed 0), all dense (a huge speed), and
+// the tail the cost model picks for a matrix that fills in; the same
+// solution to round-off each time, also when the same pattern comes again
+TEST(SparseLDLT, DenseTailSolvesLikeTheSparseRows)
+{
+  const int n = 160;
+  const Eigen::MatrixXd A = random_spd(n, 4, 29u);    // fills in: a dense tail pays
+  std::vector<int> Ap, Ai;
+  std::vector<double> Ax;
+  upper_columns(A, Ap, Ai, Ax);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  const Eigen::VectorXd ref = A.llt().solve(b);
+  const double cond = 1.0 / A.llt().rcond();
+  int tails[3];
+  const double speeds[3] = {0.0, SparseLDLT::DENSE_SPEED, 1e30};
+  for (int c = 0; c < 3; c++) {
+    SparseLDLT ldl;
+    ldl.dense_speed = speeds[c];
+    for (int again = 0; again < 2; again++) {
+      ASSERT_TRUE(ldl.factor(n, Ap.data(), Ai.data(), Ax.data())) << c;
+      Eigen::VectorXd x = b;
+      ldl.solve(x.data());
+      EXPECT_LE((x - ref).norm(), 100.0 * cond * 1e-16 * ref.norm()) << c;
+      EXPECT_LE((A * x - b).norm(), 1e-10 * b.norm() * A.norm()) << c;
+    }
+    tails[c] = ldl.tail();
+  }
+  EXPECT_EQ(tails[0], n);                  // never dense
+  EXPECT_EQ(tails[2], 0);                  // all dense
+  EXPECT_GT(tails[1], 0);                  // this one: sparse rows, then a dense block
+  EXPECT_LT(tails[1], n - SparseLDLT::DENSE_MIN + 1);
+}
+
+TEST(SparseLDLT, DenseTailRefusesIndefinite)
+{
+  const int n = 120;
+  Eigen::MatrixXd A = random_spd(n, 4, 31u);
+  A(n - 3, n - 3) = -A(n - 3, n - 3) - 10.0;    // a negative pivot in the tail
+  std::vector<int> Ap, Ai;
+  std::vector<double> Ax;
+  upper_columns(A, Ap, Ai, Ax);
+  SparseLDLT ldl;
+  ldl.dense_speed = 1e30;
+  EXPECT_FALSE(ldl.factor(n, Ap.data(), Ai.data(), Ax.data()));
+  ldl.dense_speed = 0.0;
+  EXPECT_FALSE(ldl.factor(n, Ap.data(), Ai.data(), Ax.data()));
 }
