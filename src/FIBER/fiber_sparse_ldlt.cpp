@@ -144,7 +144,7 @@ void SparseLDLT::solve(double *x) const
   // [L11 0; L21 I] forward (columns < t carry L21 too), D1, S22 = L22
   // L22^T, then back
   for (int j = 0; j < t; j++)
-    for (int p = Lp[j]; p < Lp[j] + count[j]; p++) x[Li[p]] -= Lx[p] * x[j];
+    for (int p = Lp[j]; p < Lp[j + 1]; p++) x[Li[p]] -= Lx[p] * x[j];
   for (int j = 0; j < t; j++) x[j] /= D[j];
   const int m = n - t;
   if (m > 0) {
@@ -154,7 +154,7 @@ void SparseLDLT::solve(double *x) const
     L22.triangularView<Eigen::Lower>().adjoint().solveInPlace(x2);
   }
   for (int j = t - 1; j >= 0; j--)
-    for (int p = Lp[j]; p < Lp[j] + count[j]; p++) x[j] -= Lx[p] * x[Li[p]];
+    for (int p = Lp[j]; p < Lp[j + 1]; p++) x[j] -= Lx[p] * x[Li[p]];
 }
 
 }    // namespace FiberNumerics

@@ -25,11 +25,9 @@ namespace FiberNumerics {
 
 class SparseLDLT {
  public:
-  // the pattern alone: elimination tree, column counts of L and the start of
-  // the dense tail (kept while the same pattern is given again)
-  void analyze(int n, const int *Ap, const int *Ai);
-  // the pattern (as analyze) and the values; false if the matrix is not
-  // positive definite
+  // the pattern (elimination tree, column counts of L, the start of the
+  // dense tail; kept while the same pattern is given again) and the values;
+  // false if the matrix is not positive definite
   bool factor(int n, const int *Ap, const int *Ai, const double *Ax);
   // x <- A^-1 x
   void solve(double *x) const;
@@ -52,6 +50,7 @@ class SparseLDLT {
   // aligned buffer, so that Eigen's vectorised sums do not depend on where
   // the heap put it (results the same on any number of ranks)
   std::vector<double, Eigen::aligned_allocator<double>> S22;
+  void analyze(int n, const int *Ap, const int *Ai);
   void tree(const int *Ap, const int *Ai);
   void choose_tail();
 };
