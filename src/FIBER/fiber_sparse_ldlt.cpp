@@ -6,9 +6,6 @@
 
 namespace FiberNumerics {
 
-namespace {
-using DenseMap = Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16>;
-}
 
 /* elimination tree and the number of entries of each column of L: row k of
    L has an entry in column i when i is reached from an entry of column k of
@@ -128,15 +125,56 @@ bool SparseLDLT::factor(int size, const int *Ap, const int *Ai, const double *Ax
   if (m == 0) return true;
   // S22 = A22 - L21 D1 L21^T (lower triangle), then its LL^T in place
   DenseMap S(S22.data(), m, m);
-  for (int j = 0; j < t; j++) {
-    const int p0 = Lp[j] + count_t[j], p1 = Lp[j] + count[j];
-    for (int p = p0; p < p1; p++) {
-      const double lp = Lx[p] * D[j];
-      for (int q = p; q < p1; q++) S(Li[q] - t, Li[p] - t) -= lp * Lx[q];
-    }
+  for (int j = 0; j < t;) {
+    const int p0 = Lp[j] + count_t[j], r = count[j] - count_t[j];
+    // the columns after j with the same rows in the tail (a supernode of
+    // L: consecutive columns whose patterns nest) update S22 together
+    int e = j + 1;
+    while (e < t && count[e] - count_t[e] == r && std::equal(&Li[p0], &Li[p0] + r, &Li[Lp[e] + count_t[e]])) e++;
+    tail_update(j, e, p0, r, S);
+    j = e;
   }
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(S);
   return llt.info() == Eigen::Success;
+}
+
+/* S22 -= L21 D1 L21^T of the columns j0..j1-1 of L, which have the same r
+   rows in the tail (column j0's from position p0 of Li): one at a time by
+   the scattered rows when the group is small; else gathered into a dense
+   r x w block G, whose G D G^T (the lower triangle) a blocked product forms
+   and r(r+1)/2 scattered subtractions apply, instead of w of them each */
+
+void SparseLDLT::tail_update(int j0, int j1, int p0, int r, DenseMap &S)
+{
+  const int w = j1 - j0;
+  if (r == 0) return;
+  if (w < GROUP_MIN || r < GROUP_MIN) {
+    for (int j = j0; j < j1; j++) {
+      const int q0 = Lp[j] + count_t[j], q1 = Lp[j] + count[j];
+      for (int p = q0; p < q1; p++) {
+        const double lp = Lx[p] * D[j];
+        for (int q = p; q < q1; q++) S(Li[q] - t, Li[p] - t) -= lp * Lx[q];
+      }
+    }
+    return;
+  }
+  G.resize(static_cast<size_t>(r) * w);
+  GD.resize(static_cast<size_t>(r) * w);
+  U.resize(static_cast<size_t>(r) * r);
+  DenseMap g(G.data(), r, w), gd(GD.data(), r, w), u(U.data(), r, r);
+  for (int j = j0; j < j1; j++) {
+    const double *l = &Lx[Lp[j] + count_t[j]];
+    for (int a = 0; a < r; a++) {
+      g(a, j - j0) = l[a];
+      gd(a, j - j0) = l[a] * D[j];
+    }
+  }
+  u.triangularView<Eigen::Lower>() = gd * g.transpose();
+  const int *rows = &Li[p0];
+  for (int a = 0; a < r; a++) {
+    const int ca = rows[a] - t;
+    for (int b = a; b < r; b++) S(rows[b] - t, ca) -= u(b, a);
+  }
 }
 
 void SparseLDLT::solve(double *x) const

@@ -38,6 +38,7 @@ class SparseLDLT {
   // exchange rate of the tail's choice (0: never dense; very large: all dense)
   static constexpr double DENSE_SPEED = 4.0;
   static constexpr int DENSE_MIN = 48;    // smallest dense block worth its set-up
+  static constexpr int GROUP_MIN = 4;     // columns and tail rows of a blocked update of S22
   double dense_speed = DENSE_SPEED;
 
  private:
@@ -49,7 +50,10 @@ class SparseLDLT {
   // the dense block S22 and, after factor, its L22 (lower, by columns); an
   // aligned buffer, so that Eigen's vectorised sums do not depend on where
   // the heap put it (results the same on any number of ranks)
-  std::vector<double, Eigen::aligned_allocator<double>> S22;
+  using AlignedVector = std::vector<double, Eigen::aligned_allocator<double>>;
+  using DenseMap = Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16>;
+  AlignedVector S22, G, GD, U;    // G, GD, U: a group of columns in the tail update
+  void tail_update(int j0, int j1, int p0, int r, DenseMap &S);
   void analyze(int n, const int *Ap, const int *Ai);
   void tree(const int *Ap, const int *Ai);
   void choose_tail();

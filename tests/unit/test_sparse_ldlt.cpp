@@ -141,3 +141,37 @@ TEST(SparseLDLT, DenseTailRefusesIndefinite)
   ldl.dense_speed = 0.0;
   EXPECT_FALSE(ldl.factor(n, Ap.data(), Ai.data(), Ax.data()));
 }
+
+// a block arrow: 20 dense 6 x 6 blocks, each coupled to all of a dense
+// border of 60 rows at the end; the dense tail takes the border and some
+// blocks, and each block before it (six columns, one supernode of L with the
+// same rows in the tail) updates the tail as one blocked product
+TEST(SparseLDLT, BlockedTailUpdateSolvesLikeDenseCholesky)
+{
+  const int nb = 20, w = 6, m = 60, n = nb * w + m;
+  std::mt19937 rng(37u);
+  std::uniform_real_distribution<double> val(-1.0, 1.0);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < nb; k++)
+    for (int j = k * w; j < (k + 1) * w; j++) {
+      for (int i = k * w; i < (k + 1) * w; i++) B(i, j) = val(rng);
+      for (int i = nb * w; i < n; i++) B(i, j) = val(rng);
+    }
+  for (int j = nb * w; j < n; j++)
+    for (int i = nb * w; i < n; i++) B(i, j) = val(rng);
+  const Eigen::MatrixXd A = B * B.transpose() + 1e-2 * Eigen::MatrixXd::Identity(n, n);
+  std::vector<int> Ap, Ai;
+  std::vector<double> Ax;
+  upper_columns(A, Ap, Ai, Ax);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  const Eigen::VectorXd ref = A.llt().solve(b);
+  const double cond = 1.0 / A.llt().rcond();
+  SparseLDLT ldl;
+  ASSERT_TRUE(ldl.factor(n, Ap.data(), Ai.data(), Ax.data()));
+  EXPECT_GT(ldl.tail(), 2 * w);    // blocks before the tail ...
+  EXPECT_LE(ldl.tail(), nb * w);   // ... and the whole border in it
+  Eigen::VectorXd x = b;
+  ldl.solve(x.data());
+  EXPECT_LE((x - ref).norm(), 100.0 * cond * 1e-16 * ref.norm());
+  EXPECT_LE((A * x - b).norm(), 1e-10 * b.norm() * A.norm());
+}
