@@ -44,7 +44,7 @@ add_library(fiber_numerics STATIC
   src/FIBER/fiber_chain.cpp
   src/FIBER/fiber_chain_batch.cpp
   src/FIBER/fiber_segment_contact.cpp
-  src/FIBER/fiber_sparse_ldlt.cpp
+  src/FIBER/fiber_sparse_cholesky.cpp
   src/FIBER/fiber_cluster.cpp
   src/FIBER/fiber_velocity_solve.cpp
   src/FIBER/fiber_data_check.cpp)

@@ -23,6 +23,7 @@ add_executable(bench_chain bench_chain.cpp)
 target_link_libraries(bench_chain PRIVATE fiber_numerics)
 
 add_executable(bench_floc bench_floc.cpp)
-target_compile_definitions(bench_floc PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python")
+target_compile_definitions(bench_floc PRIVATE FIBER_PYTHON_DIR="${CMAKE_SOURCE_DIR}/python"
+                           FIBER_BENCH_DATA="${CMAKE_SOURCE_DIR}/bench/data")
 target_link_libraries(bench_floc PRIVATE fiber)
 set_target_properties(bench_floc PROPERTIES BUILD_RPATH "$<TARGET_FILE_DIR:fiber>")

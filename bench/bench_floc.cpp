@@ -9,6 +9,10 @@
 //      solve, scatter) and of the whole step: the cost against the cluster
 //      size; then the floc after strain 10 (1000 steps); then (not quick)
 //      the floc grown to most of the segments, strain 10-30 with substep 2;
+//   1c. a dense floc of the studies: Fig. 5 theta_eq 0.6 (U-shaped fibers,
+//      nL^3 20, mu_s 20) at strain 1500, one cluster of ~780 of its 800
+//      segments with ~500 sticking contacts (bench/data, written from the
+//      study's restart), substep 2: the cost per step there;
 //   2. with more than one rank (mpirun -np N): the floc after strain 10 and
 //      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
 //      on rank 0 alone and on all N ranks, in this run: the speed-up of the
@@ -193,6 +197,16 @@ int main(int argc, char **argv)
                     move->compute_vector(FixFiberInertialess::SUBSTEP_LATE - 1));
       }
       std::printf("\n");
+    }
+    {
+      Instance D(self);
+      D.cmds(scene(std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data", " substep 2"));
+      const int dense_block = quick ? 20 : 100, dense = quick ? 20 : 400;
+      std::printf("# 1c. the Fig. 5 theta_eq 0.6 floc at strain 1500 (U-shaped fibers, 800 segments), substep 2: %d "
+                  "steps\n%s", dense, HEAD);
+      const Block b = run_blocks(D, dense, dense_block, self);
+      print(b);
+      std::printf("strain 1500 at this cost: %.1f min\n\n", 1500.0 / DT * b.step / 60.0);
     }
   }
 

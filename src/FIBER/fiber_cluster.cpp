@@ -4,7 +4,7 @@
 #include "fiber_chain.h"
 #include "fiber_hinge.h"
 #include "fiber_segment_velocity.h"
-#include "fiber_sparse_ldlt.h"
+#include "fiber_sparse_cholesky.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/OrderingMethods>
@@ -60,7 +60,7 @@ struct ClusterSolver::SchurWork {
   std::vector<Entry> bucket;
   std::vector<int> compact, Ap, Ai;    // active rows: index by position; their upper triangle
   std::vector<double> Ax;
-  SparseLDLT ldl;
+  SparseCholesky chol;
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
   std::vector<int> group_start, group_contacts, mark;    // contacts of each fiber (or unjointed body)
@@ -170,7 +170,7 @@ void ClusterSolver::SchurWork::assemble()
 
 void ClusterSolver::SchurWork::active_times(const double *x, double *out) const
 {
-  const int na = ldl.size();
+  const int na = chol.size();
   for (int k = 0; k < na; k++) out[k] = 0.0;
   for (int k = 0; k < na; k++)
     for (int p = Ap[k]; p < Ap[k + 1]; p++) {
@@ -649,13 +649,13 @@ bool ClusterSolver::solve_active(int na)
     }
     SW.Ap[ak + 1] = static_cast<int>(SW.Ai.size());
   }
-  if (!SW.ldl.factor(na, SW.Ap.data(), SW.Ai.data(), SW.Ax.data())) return false;
+  if (!SW.chol.factor(na, SW.Ap.data(), SW.Ai.data(), SW.Ax.data())) return false;
   x = b;
-  SW.ldl.solve(x.data());
+  SW.chol.solve(x.data());
   for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
     SW.active_times(x.data(), res.data());
     res = b - res + reg.cwiseProduct(x);
-    SW.ldl.solve(res.data());
+    SW.chol.solve(res.data());
     x += res;
   }
   return true;

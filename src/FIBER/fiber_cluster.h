@@ -97,9 +97,10 @@ struct ClusterResult {
 // built once for all candidate rows (one forward sweep per contact row and
 // fiber, from the first joint the row touches); each active-set pass
 // factorises only the active rows of S (dense up to schur_dense_max rows,
-// else sparse LDL^T, fiber_sparse_ldlt.h, in one fill-reducing order of the
-// contacts per solve: AMD, kept while the contacts share the same fibers),
-// and the joints follow from two solves per fiber.
+// else the supernodal sparse Cholesky of fiber_sparse_cholesky.h, in one
+// fill-reducing order of the contacts per solve: AMD, kept while the
+// contacts share the same fibers), and the joints follow from two solves
+// per fiber.
 // A contact row is a direction d with the levers r of its two bodies: it
 // asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
 // the body velocities u = M (d, r x d) it causes. Friction rows carry a

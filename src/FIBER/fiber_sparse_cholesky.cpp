@@ -1,0 +1,290 @@
+// SPDX-License-Identifier: GPL-2.0-only
+#include "fiber_sparse_cholesky.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace FiberNumerics {
+
+namespace {
+constexpr long DENSE_PRODUCT_MIN = 2048;    // multiply-adds from which an update is Eigen's blocked product
+constexpr int DENSE_PANEL_MIN = 16;         // columns from which a panel is factorised by Eigen's blocked kernels
+constexpr long ALIGN = 8;                   // panels start at multiples of this many entries (64 bytes)
+using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+}    // namespace
+
+/* elimination tree and the number of entries below the diagonal of each
+   column of L: row k of L has an entry in column i when i is reached from
+   an entry of column k of A (the upper triangle) by climbing the tree */
+
+void SparseCholesky::tree(const int *Ap, const int *Ai)
+{
+  parent.assign(n, -1);
+  count.assign(n, 0);
+  flag.resize(n);
+  for (int k = 0; k < n; k++) {
+    flag[k] = k;
+    for (int p = Ap[k]; p < Ap[k + 1]; p++)
+      for (int i = Ai[p]; i < k && flag[i] != k; i = parent[i]) {
+        if (parent[i] < 0) parent[i] = k;
+        count[i]++;
+        flag[i] = k;
+      }
+  }
+}
+
+/* fundamental supernodes: column j joins the supernode of j - 1 when it is
+   j - 1's parent, its only child, and column j - 1's pattern is column j's
+   plus j itself (the patterns nest, so the columns are one dense panel) */
+
+void SparseCholesky::find_supernodes()
+{
+  child_count.assign(n, 0);
+  for (int j = 0; j < n; j++)
+    if (parent[j] >= 0) child_count[parent[j]]++;
+  super.clear();
+  col_super.resize(n);
+  for (int j = 0; j < n; j++) {
+    const bool joins = j > 0 && parent[j - 1] == j && count[j - 1] == count[j] + 1 && child_count[j] == 1;
+    if (!joins) super.push_back(j);
+    col_super[j] = static_cast<int>(super.size()) - 1;
+  }
+  super.push_back(n);
+  ns = static_cast<int>(super.size()) - 1;
+}
+
+/* the rows of each supernode: its columns, then the rows below them of the
+   entries of A in its columns and of the rows of its child supernodes
+   (the structure of L, column by column, is that of A and the children's) */
+
+void SparseCholesky::supernode_rows()
+{
+  link_head.assign(ns, -1);    // the child supernodes of each, as lists
+  link_next.assign(ns, -1);
+  for (int s = 0; s < ns; s++) {
+    const int up = parent[super[s + 1] - 1];
+    if (up < 0) continue;
+    link_next[s] = link_head[col_super[up]];
+    link_head[col_super[up]] = s;
+  }
+  Rp.assign(ns + 1, 0);
+  Ri.clear();
+  flag.assign(n, -1);
+  for (int s = 0; s < ns; s++) {
+    const int f = super[s], l = super[s + 1];
+    for (int j = f; j < l; j++) {
+      Ri.push_back(j);
+      flag[j] = s;
+    }
+    const size_t below = Ri.size();
+    for (int j = f; j < l; j++)
+      for (int q = lower_p[j]; q < lower_p[j + 1]; q++)
+        if (flag[lower_i[q]] != s) {
+          flag[lower_i[q]] = s;
+          Ri.push_back(lower_i[q]);
+        }
+    for (int c = link_head[s]; c >= 0; c = link_next[c])
+      for (int a = Rp[c] + (super[c + 1] - super[c]); a < Rp[c + 1]; a++)
+        if (flag[Ri[a]] != s) {
+          flag[Ri[a]] = s;
+          Ri.push_back(Ri[a]);
+        }
+    std::sort(Ri.begin() + static_cast<long>(below), Ri.end());
+    Rp[s + 1] = static_cast<int>(Ri.size());
+  }
+  Lp.resize(ns + 1);
+  Lp[0] = 0;
+  for (int s = 0; s < ns; s++) {
+    const long size = static_cast<long>(Rp[s + 1] - Rp[s]) * (super[s + 1] - super[s]);
+    Lp[s + 1] = Lp[s] + (size + ALIGN - 1) / ALIGN * ALIGN;
+  }
+}
+
+/* A by lower columns (column j: rows k >= j, ascending, with the index of
+   the entry in A), and the place of every entry of A in the panels */
+
+void SparseCholesky::place_entries(const int *Ap, const int *Ai)
+{
+  const int nnz = Ap[n];
+  lower_p.assign(n + 1, 0);
+  for (int p = 0; p < nnz; p++) lower_p[Ai[p] + 1]++;
+  for (int j = 0; j < n; j++) lower_p[j + 1] += lower_p[j];
+  lower_i.resize(nnz);
+  lower_from.resize(nnz);
+  relpos.assign(lower_p.begin(), lower_p.end() - 1);    // where the next entry of each column goes
+  for (int k = 0; k < n; k++)
+    for (int p = Ap[k]; p < Ap[k + 1]; p++) {
+      const int q = relpos[Ai[p]]++;
+      lower_i[q] = k;
+      lower_from[q] = p;
+    }
+  supernode_rows();
+  dest.resize(nnz);
+  for (int s = 0; s < ns; s++) {
+    const int f = super[s], nrow = Rp[s + 1] - Rp[s];
+    for (int a = 0; a < nrow; a++) relpos[Ri[Rp[s] + a]] = a;
+    for (int j = f; j < super[s + 1]; j++)
+      for (int q = lower_p[j]; q < lower_p[j + 1]; q++)
+        dest[lower_from[q]] = static_cast<int>(Lp[s] + static_cast<long>(j - f) * nrow + relpos[lower_i[q]]);
+  }
+}
+
+void SparseCholesky::analyze(int size, const int *Ap, const int *Ai)
+{
+  // the pattern of the last call again (the heun predictor's first pass
+  // often repeats the first solve's last): all of it stands
+  const bool same = size == n && !Rp.empty() && kept_p.size() == static_cast<size_t>(size) + 1 &&
+      std::equal(Ap, Ap + size + 1, kept_p.begin()) && std::equal(Ai, Ai + Ap[size], kept_i.begin(), kept_i.end());
+  n = size;
+  if (same) return;
+  tree(Ap, Ai);
+  find_supernodes();
+  place_entries(Ap, Ai);
+  kept_p.assign(Ap, Ap + n + 1);
+  kept_i.assign(Ai, Ai + Ap[n]);
+}
+
+/* the update of supernode s by a descendant d: the rows of d from
+   next_row[d] on, L_d(rows) L_d(rows in s's columns)^T, subtracted from s's
+   panel at the positions of those rows (relpos, set for s) */
+
+void SparseCholesky::update(int s, int d)
+{
+  const int *Rd = &Ri[Rp[d]];
+  const int nd = Rp[d + 1] - Rp[d], wd = super[d + 1] - super[d];
+  const int p1 = next_row[d], l = super[s + 1];
+  int p2 = p1;
+  while (p2 < nd && Rd[p2] < l) p2++;
+  const int m1 = p2 - p1, m2 = nd - p1;
+  const double *Ld = &Lx[Lp[d]] + p1;
+  C.resize(static_cast<size_t>(m2) * m1);
+  if (static_cast<long>(m2) * m1 * wd < DENSE_PRODUCT_MIN) {
+    std::fill(C.begin(), C.end(), 0.0);
+    for (int k = 0; k < wd; k++) {
+      const double *col = Ld + static_cast<long>(k) * nd;
+      for (int b = 0; b < m1; b++) {
+        const double lb = col[b];
+        double *cb = &C[static_cast<size_t>(b) * m2];
+        for (int a = b; a < m2; a++) cb[a] += col[a] * lb;
+      }
+    }
+  } else {
+    const ConstStrided L2(Ld, m2, wd, Eigen::OuterStride<>(nd));
+    Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16> c(C.data(), m2, m1);
+    c.noalias() = L2 * L2.topRows(m1).transpose();
+  }
+  double *P = &Lx[Lp[s]];
+  const int f = super[s], nrow = Rp[s + 1] - Rp[s];
+  for (int b = 0; b < m1; b++) {
+    double *pc = P + static_cast<long>(Rd[p1 + b] - f) * nrow;
+    const double *cb = &C[static_cast<size_t>(b) * m2];
+    for (int a = b; a < m2; a++) pc[relpos[Rd[p1 + a]]] -= cb[a];
+  }
+  next_row[d] = p2;
+  if (p2 < nd) {
+    const int ts = col_super[Rd[p2]];
+    link_next[d] = link_head[ts];
+    link_head[ts] = d;
+  }
+}
+
+/* the panel of s, all updates applied: L of its diagonal block and, below
+   it, B L^-T; false if a pivot is not positive */
+
+bool SparseCholesky::factor_panel(int s)
+{
+  const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+  double *P = &Lx[Lp[s]];
+  if (w < DENSE_PANEL_MIN) {    // column by column, the rows below with it
+    for (int j = 0; j < w; j++) {
+      double *cj = P + static_cast<long>(j) * nrow;
+      if (!(cj[j] > 0.0) || !std::isfinite(cj[j])) return false;
+      const double r = 1.0 / std::sqrt(cj[j]);
+      for (int a = j; a < nrow; a++) cj[a] *= r;
+      for (int k = j + 1; k < w; k++) {
+        const double lkj = cj[k];
+        double *ck = P + static_cast<long>(k) * nrow;
+        for (int a = k; a < nrow; a++) ck[a] -= cj[a] * lkj;
+      }
+    }
+    return true;
+  }
+  Dg.resize(static_cast<size_t>(w) * w);
+  Eigen::Map<Eigen::MatrixXd, Eigen::Aligned16> D(Dg.data(), w, w);
+  Strided panel(P, nrow, w, Eigen::OuterStride<>(nrow));
+  D = panel.topRows(w);
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(D);
+  if (llt.info() != Eigen::Success || !D.diagonal().allFinite()) return false;
+  panel.topRows(w).triangularView<Eigen::Lower>() = D;
+  if (nrow > w) {
+    auto below = panel.bottomRows(nrow - w);
+    D.triangularView<Eigen::Lower>().adjoint().solveInPlace<Eigen::OnTheRight>(below);
+  }
+  return true;
+}
+
+bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double *Ax)
+{
+  analyze(size, Ap, Ai);
+  Lx.assign(static_cast<size_t>(Lp[ns]), 0.0);
+  for (int p = 0; p < Ap[n]; p++) Lx[dest[p]] = Ax[p];
+  next_row.resize(ns);
+  link_head.assign(ns, -1);    // the descendants that update each supernode next
+  link_next.resize(ns);
+  for (int s = 0; s < ns; s++) {
+    const int nrow = Rp[s + 1] - Rp[s], w = super[s + 1] - super[s];
+    for (int a = 0; a < nrow; a++) relpos[Ri[Rp[s] + a]] = a;
+    for (int d = link_head[s]; d >= 0;) {
+      const int after = link_next[d];    // update() links d to the next supernode it updates
+      update(s, d);
+      d = after;
+    }
+    if (!factor_panel(s)) return false;
+    if (nrow > w) {
+      next_row[s] = w;
+      const int ts = col_super[Ri[Rp[s] + w]];
+      link_next[s] = link_head[ts];
+      link_head[ts] = s;
+    }
+  }
+  return true;
+}
+
+void SparseCholesky::solve(double *x) const
+{
+  for (int s = 0; s < ns; s++) {    // L y = x
+    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s];
+    const double *P = &Lx[Lp[s]];
+    const int *R = &Ri[Rp[s]];
+    for (int j = 0; j < w; j++) {
+      const double *cj = P + static_cast<long>(j) * nrow;
+      const double xj = x[f + j] /= cj[j];
+      for (int a = j + 1; a < nrow; a++) x[R[a]] -= cj[a] * xj;
+    }
+  }
+  for (int s = ns - 1; s >= 0; s--) {    // L^T x = y
+    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s];
+    const double *P = &Lx[Lp[s]];
+    const int *R = &Ri[Rp[s]];
+    for (int j = w - 1; j >= 0; j--) {
+      const double *cj = P + static_cast<long>(j) * nrow;
+      double v = x[f + j];
+      for (int a = j + 1; a < nrow; a++) v -= cj[a] * x[R[a]];
+      x[f + j] = v / cj[j];
+    }
+  }
+}
+
+long SparseCholesky::factor_nonzeros() const
+{
+  long nz = 0;
+  for (int s = 0; s < ns; s++) {
+    const long w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    nz += w * (w + 1) / 2 + (nrow - w) * w;
+  }
+  return nz;
+}
+
+}    // namespace FiberNumerics
