@@ -254,25 +254,38 @@ bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double
 
 void SparseCholesky::solve(double *x) const
 {
+  // the rows below each panel gathered into xb first: the same operations
+  // in the same order as on x itself, on contiguous entries
   for (int s = 0; s < ns; s++) {    // L y = x
-    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s];
+    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s], nb = nrow - w;
     const double *P = &Lx[Lp[s]];
-    const int *R = &Ri[Rp[s]];
+    const int *R = &Ri[Rp[s]] + w;
+    xb.resize(nb);
+    for (int a = 0; a < nb; a++) xb[a] = x[R[a]];
+    double *xs = x + f;
     for (int j = 0; j < w; j++) {
       const double *cj = P + static_cast<long>(j) * nrow;
-      const double xj = x[f + j] /= cj[j];
-      for (int a = j + 1; a < nrow; a++) x[R[a]] -= cj[a] * xj;
+      const double xj = xs[j] /= cj[j];
+      for (int a = j + 1; a < w; a++) xs[a] -= cj[a] * xj;
+      const double *bj = cj + w;
+      for (int a = 0; a < nb; a++) xb[a] -= bj[a] * xj;
     }
+    for (int a = 0; a < nb; a++) x[R[a]] = xb[a];
   }
   for (int s = ns - 1; s >= 0; s--) {    // L^T x = y
-    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s];
+    const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s], nb = nrow - w;
     const double *P = &Lx[Lp[s]];
-    const int *R = &Ri[Rp[s]];
+    const int *R = &Ri[Rp[s]] + w;
+    xb.resize(nb);
+    for (int a = 0; a < nb; a++) xb[a] = x[R[a]];
+    double *xs = x + f;
     for (int j = w - 1; j >= 0; j--) {
       const double *cj = P + static_cast<long>(j) * nrow;
-      double v = x[f + j];
-      for (int a = j + 1; a < nrow; a++) v -= cj[a] * x[R[a]];
-      x[f + j] = v / cj[j];
+      double v = xs[j];
+      for (int a = j + 1; a < w; a++) v -= cj[a] * xs[a];
+      const double *bj = cj + w;
+      for (int a = 0; a < nb; a++) v -= bj[a] * xb[a];
+      xs[j] = v / cj[j];
     }
   }
 }

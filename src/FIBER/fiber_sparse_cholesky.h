@@ -45,6 +45,7 @@ class SparseCholesky {
   // eight entries, so that Eigen's kernels see the same alignment (and sum
   // in the same order) wherever the heap put the buffers
   AlignedVector Lx, C, Dg;
+  mutable std::vector<double> xb;       // solve(): the rows below a panel
   std::vector<int> relpos, next_row, link_head, link_next;
   void analyze(int n, const int *Ap, const int *Ai);
   void tree(const int *Ap, const int *Ai);
