@@ -15,6 +15,30 @@ using Strided = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 using ConstStrided = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 }    // namespace
 
+/* set_relpos: the position of each row of supernode s in its panel;
+   link: d joins the list of s (the children of s, or the descendants that
+   update s next); gather_below: x at the rows below s's panel, into xb */
+
+void SparseCholesky::set_relpos(int s)
+{
+  for (int a = 0; a < Rp[s + 1] - Rp[s]; a++) relpos[Ri[Rp[s] + a]] = a;
+}
+
+void SparseCholesky::link(int d, int s)
+{
+  link_next[d] = link_head[s];
+  link_head[s] = d;
+}
+
+const int *SparseCholesky::gather_below(int s, const double *x) const
+{
+  const int w = super[s + 1] - super[s], nb = Rp[s + 1] - Rp[s] - w;
+  const int *R = &Ri[Rp[s]] + w;
+  xb.resize(nb);
+  for (int a = 0; a < nb; a++) xb[a] = x[R[a]];
+  return R;
+}
+
 /* elimination tree and the number of entries below the diagonal of each
    column of L: row k of L has an entry in column i when i is reached from
    an entry of column k of A (the upper triangle) by climbing the tree */
@@ -65,9 +89,7 @@ void SparseCholesky::supernode_rows()
   link_next.assign(ns, -1);
   for (int s = 0; s < ns; s++) {
     const int up = parent[super[s + 1] - 1];
-    if (up < 0) continue;
-    link_next[s] = link_head[col_super[up]];
-    link_head[col_super[up]] = s;
+    if (up >= 0) link(s, col_super[up]);
   }
   Rp.assign(ns + 1, 0);
   Ri.clear();
@@ -124,7 +146,7 @@ void SparseCholesky::place_entries(const int *Ap, const int *Ai)
   dest.resize(nnz);
   for (int s = 0; s < ns; s++) {
     const int f = super[s], nrow = Rp[s + 1] - Rp[s];
-    for (int a = 0; a < nrow; a++) relpos[Ri[Rp[s] + a]] = a;
+    set_relpos(s);
     for (int j = f; j < super[s + 1]; j++)
       for (int q = lower_p[j]; q < lower_p[j + 1]; q++)
         dest[lower_from[q]] = static_cast<int>(Lp[s] + static_cast<long>(j - f) * nrow + relpos[lower_i[q]]);
@@ -183,11 +205,7 @@ void SparseCholesky::update(int s, int d)
     for (int a = b; a < m2; a++) pc[relpos[Rd[p1 + a]]] -= cb[a];
   }
   next_row[d] = p2;
-  if (p2 < nd) {
-    const int ts = col_super[Rd[p2]];
-    link_next[d] = link_head[ts];
-    link_head[ts] = d;
-  }
+  if (p2 < nd) link(d, col_super[Rd[p2]]);
 }
 
 /* the panel of s, all updates applied: L of its diagonal block and, below
@@ -235,7 +253,7 @@ bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double
   link_next.resize(ns);
   for (int s = 0; s < ns; s++) {
     const int nrow = Rp[s + 1] - Rp[s], w = super[s + 1] - super[s];
-    for (int a = 0; a < nrow; a++) relpos[Ri[Rp[s] + a]] = a;
+    set_relpos(s);
     for (int d = link_head[s]; d >= 0;) {
       const int after = link_next[d];    // update() links d to the next supernode it updates
       update(s, d);
@@ -244,9 +262,7 @@ bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double
     if (!factor_panel(s)) return false;
     if (nrow > w) {
       next_row[s] = w;
-      const int ts = col_super[Ri[Rp[s] + w]];
-      link_next[s] = link_head[ts];
-      link_head[ts] = s;
+      link(s, col_super[Ri[Rp[s] + w]]);
     }
   }
   return true;
@@ -259,9 +275,7 @@ void SparseCholesky::solve(double *x) const
   for (int s = 0; s < ns; s++) {    // L y = x
     const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s], nb = nrow - w;
     const double *P = &Lx[Lp[s]];
-    const int *R = &Ri[Rp[s]] + w;
-    xb.resize(nb);
-    for (int a = 0; a < nb; a++) xb[a] = x[R[a]];
+    const int *R = gather_below(s, x);
     double *xs = x + f;
     for (int j = 0; j < w; j++) {
       const double *cj = P + static_cast<long>(j) * nrow;
@@ -275,9 +289,7 @@ void SparseCholesky::solve(double *x) const
   for (int s = ns - 1; s >= 0; s--) {    // L^T x = y
     const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s], nb = nrow - w;
     const double *P = &Lx[Lp[s]];
-    const int *R = &Ri[Rp[s]] + w;
-    xb.resize(nb);
-    for (int a = 0; a < nb; a++) xb[a] = x[R[a]];
+    const int *R = gather_below(s, x);
     double *xs = x + f;
     for (int j = w - 1; j >= 0; j--) {
       const double *cj = P + static_cast<long>(j) * nrow;

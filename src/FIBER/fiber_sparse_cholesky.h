@@ -52,6 +52,9 @@ class SparseCholesky {
   void find_supernodes();
   void supernode_rows();
   void place_entries(const int *Ap, const int *Ai);
+  void set_relpos(int s);
+  void link(int d, int s);
+  const int *gather_below(int s, const double *x) const;    // fills xb, returns the rows
   void update(int s, int d);
   bool factor_panel(int s);
 };
