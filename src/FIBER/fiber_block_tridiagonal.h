@@ -146,7 +146,7 @@ template <int B> void solve_block_tridiagonal(int n, const TridiagonalFactor<B> 
 }
 
 // the forward sweep alone, w = L^-1 x, for x zero before block j0 (so is w):
-// B^T W^-1 B = w^T D^-1 w (weighted_dot) needs nothing more
+// B^T W^-1 B = w^T D^-1 w (weighted_dots) needs nothing more
 template <int B> void forward_block_tridiagonal(int n, const TridiagonalFactor<B> *f, double *x, int j0)
 {
   using Map = Eigen::Map<BlockVec<B>>;
@@ -160,13 +160,37 @@ template <int B> void forward_block_tridiagonal(int n, const TridiagonalFactor<B
   }
 }
 
-// u^T D^-1 v of two forward sweeps
-template <int B> double weighted_dot(int n, const TridiagonalFactor<B> *f, const double *u, const double *v)
+// out[k] = u^T D^-1 v_k for m forward sweeps v_k, u zero before block j0:
+// w = D^-1 u once, then four sums at a time (independent chains of
+// additions: one alone is bound by the latency of the add), each in the
+// order of the entries
+template <int B>
+void weighted_dots(int n, const TridiagonalFactor<B> *f, const double *u, int j0, const double *const *v, int m,
+                   double *out, double *w)
 {
-  double s = 0.0;
-  for (int j = 0; j < n; j++)
-    for (int i = 0; i < B; i++) s += u[B * j + i] * f[j].pivot.inv[i] * v[B * j + i];
-  return s;
+  for (int j = j0; j < n; j++)
+    for (int i = 0; i < B; i++) w[B * j + i] = u[B * j + i] * f[j].pivot.inv[i];
+  const int lo = B * j0, hi = B * n;
+  int k = 0;
+  for (; k + 4 <= m; k += 4) {
+    const double *v0 = v[k], *v1 = v[k + 1], *v2 = v[k + 2], *v3 = v[k + 3];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (int i = lo; i < hi; i++) {
+      s0 += w[i] * v0[i];
+      s1 += w[i] * v1[i];
+      s2 += w[i] * v2[i];
+      s3 += w[i] * v3[i];
+    }
+    out[k] = s0;
+    out[k + 1] = s1;
+    out[k + 2] = s2;
+    out[k + 3] = s3;
+  }
+  for (; k < m; k++) {
+    double s = 0.0;
+    for (int i = lo; i < hi; i++) s += w[i] * v[k][i];
+    out[k] = s;
+  }
 }
 
 template <int B> void solve_block_tridiagonal(int n, const TridiagonalFactor<B> *f, BlockVec<B> *b)

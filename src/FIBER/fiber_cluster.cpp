@@ -44,8 +44,9 @@ using VecMap = Eigen::Map<Eigen::VectorXd>;
 // unjointed body: the pattern of S is known before its values; the order of
 // the last solve is kept while that pattern is unchanged), then S over all
 // candidate rows assembled once per solve straight into an upper triangle
-// by positions (the passes only remove rows, and the order of the rest stays
-// good); per pass the active rows of it, in the same order, and their factor
+// by positions; every pass factorises all of it, the inactive rows as
+// identity rows, so that the factor's pattern and analysis stay from pass to
+// pass and from solve to solve while the contacts do
 struct ClusterSolver::SchurWork {
   struct Entry {                  // one contribution to S at positions i <= j
     int i, j;
@@ -58,8 +59,8 @@ struct ClusterSolver::SchurWork {
   std::vector<double> Px;
   std::vector<int> start, at;     // workspace of assemble
   std::vector<Entry> bucket;
-  std::vector<int> compact, Ap, Ai;    // active rows: index by position; their upper triangle
-  std::vector<double> Ax;
+  std::vector<char> active;           // by position: an active row
+  std::vector<double> Ax;             // S over all rows, inactive ones as identity rows (pattern Pp, Pi)
   SparseCholesky chol;
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
@@ -67,7 +68,13 @@ struct ClusterSolver::SchurWork {
   Sparse contact_pattern;                            // lower triangle of the contact graph
   std::vector<int> kept_outer, kept_inner, kept_order;    // the last ordering and its pattern
   void set_order(int nc, const std::vector<int> &contact_groups);
-  void add(int r, int q, double v) { t.push_back({std::min(rank[r], rank[q]), std::max(rank[r], rank[q]), v}); }
+  void add(int r, int q, double v)    // field by field: an Entry built whole on the stack and copied stalls the store
+  {
+    Entry &e = t.emplace_back();
+    e.i = std::min(rank[r], rank[q]);
+    e.j = std::max(rank[r], rank[q]);
+    e.v = v;
+  }
   void assemble();
   void active_times(const double *x, double *out) const;    // S_AA x
 };
@@ -173,8 +180,8 @@ void ClusterSolver::SchurWork::active_times(const double *x, double *out) const
   const int na = chol.size();
   for (int k = 0; k < na; k++) out[k] = 0.0;
   for (int k = 0; k < na; k++)
-    for (int p = Ap[k]; p < Ap[k + 1]; p++) {
-      const int i = Ai[p];
+    for (int p = Pp[k]; p < Pp[k + 1]; p++) {
+      const int i = Pi[p];
       out[i] += Ax[p] * x[k];
       if (i != k) out[k] += Ax[p] * x[i];
     }
@@ -213,10 +220,11 @@ struct ClusterSolver::Chain {
     if (B == 6) forward_block_tridiagonal<6>(nbody - 1, f6.data(), x, j0);
     else forward_block_tridiagonal<3>(nbody - 1, f3.data(), x, j0);
   }
-  double weighted_dot(const double *u, const double *v) const    // u^T D^-1 v of forward sweeps
+  // u^T D^-1 v_k of forward sweeps (u zero before block j0), w: workspace of n
+  void weighted_dots(const double *u, int j0, const double *const *v, int m, double *out, double *w) const
   {
-    return B == 6 ? FiberNumerics::weighted_dot<6>(nbody - 1, f6.data(), u, v)
-                  : FiberNumerics::weighted_dot<3>(nbody - 1, f3.data(), u, v);
+    if (B == 6) FiberNumerics::weighted_dots<6>(nbody - 1, f6.data(), u, j0, v, m, out, w);
+    else FiberNumerics::weighted_dots<3>(nbody - 1, f3.data(), u, j0, v, m, out, w);
   }
 };
 
@@ -460,7 +468,7 @@ void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
       }
       c.forward(y, std::max(lo - 1, 0));
       chain_couplings[K].push_back(static_cast<int>(couplings.size()));
-      couplings.push_back({K, r, at});
+      couplings.push_back({K, r, at, std::max(lo - 1, 0)});
     }
   }
 }
@@ -547,14 +555,24 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
   }
   // through the joints of each chain
   for (int K = 0; K < nchains; K++) {
-    const int n = chains[K]->n;
-    for (const int q1 : chain_couplings[K])
-      for (const int q2 : chain_couplings[K]) {
-        const int r = couplings[q1].row, q = couplings[q2].row;
-        if (r < q) continue;
-        const double v = chains[K]->weighted_dot(&pool[couplings[q1].pool], &pool[couplings[q2].pool]);
-        add(r, q, r == q && q1 != q2 ? -2.0 * v : -v);
+    const Chain &c = *chains[K];
+    if (static_cast<int>(dot_w.size()) < c.n) dot_w.resize(c.n);
+    for (const int q1 : chain_couplings[K]) {
+      const Coupling &P = couplings[q1];
+      dot_with.clear();
+      dot_v.clear();
+      for (const int q2 : chain_couplings[K])
+        if (couplings[q2].row <= P.row) {
+          dot_with.push_back(q2);
+          dot_v.push_back(&pool[couplings[q2].pool]);
+        }
+      dot_out.resize(dot_with.size());
+      c.weighted_dots(&pool[P.pool], P.from, dot_v.data(), static_cast<int>(dot_v.size()), dot_out.data(), dot_w.data());
+      for (size_t k = 0; k < dot_with.size(); k++) {
+        const int q2 = dot_with[k], q = couplings[q2].row;
+        add(P.row, q, P.row == q && q1 != q2 ? -2.0 * dot_out[k] : -dot_out[k]);
       }
+    }
   }
   if (sparse_S) SW.assemble();
 }
@@ -617,46 +635,48 @@ bool ClusterSolver::solve_active(int na)
     }
     return true;
   }
-  // the active rows in the order of S: upper triangle by columns, friction
+  // all candidate rows in the order of S, so that the pattern (and with it
+  // the factor's analysis) stays while the contacts do: an inactive row is an
+  // identity row (unit diagonal, zero couplings, zero right-hand side), which
+  // leaves the active rows' factor as it is and its lambda exactly 0; friction
   // rows regularised on the diagonal (the last entry of each column)
   auto &SW = *schur;
-  SW.compact.assign(nr, -1);
+  SW.active.assign(nr, 0);
   for (int r = 0; r < nr; r++)
-    if (active_index[r] >= 0) SW.compact[SW.rank[r]] = 0;
-  for (int k = 0, a = 0; k < nr; k++)
-    if (SW.compact[k] >= 0) SW.compact[k] = a++;
+    if (active_index[r] >= 0) SW.active[SW.rank[r]] = 1;
+  b_active.assign(nr, 0.0);
+  reg_active.assign(nr, 0.0);
+  lambda_active.resize(nr);
+  work.resize(nr);
   for (int r = 0; r < nr; r++)
     if (active_index[r] >= 0) {
-      active_index[r] = SW.compact[SW.rank[r]];
-      b_active[active_index[r]] = b_contact[r];
+      active_index[r] = SW.rank[r];
+      b_active[SW.rank[r]] = b_contact[r];
     }
-  SW.Ap.resize(na + 1);
-  SW.Ai.clear();
-  SW.Ax.clear();
-  SW.Ap[0] = 0;
+  SW.Ax.resize(SW.Px.size());
   for (int k = 0; k < nr; k++) {
-    const int ak = SW.compact[k];
-    if (ak < 0) continue;
+    const bool on = SW.active[k];
     for (int p = SW.Pp[k]; p < SW.Pp[k + 1]; p++) {
-      const int ai = SW.compact[SW.Pi[p]];
-      if (ai < 0) continue;
-      SW.Ai.push_back(ai);
-      SW.Ax.push_back(SW.Px[p]);
-      if (ai == ak && SW.friction_diag[k]) {
-        reg_active[ak] = REGULARISE * SW.Px[p];
-        SW.Ax.back() += reg_active[ak];
-      }
+      const int i = SW.Pi[p];
+      SW.Ax[p] = on && SW.active[i] ? SW.Px[p] : 0.0;
     }
-    SW.Ap[ak + 1] = static_cast<int>(SW.Ai.size());
+    const int d = SW.Pp[k + 1] - 1;    // the diagonal
+    if (!on) SW.Ax[d] = 1.0;
+    else if (SW.friction_diag[k]) {
+      reg_active[k] = REGULARISE * SW.Px[d];
+      SW.Ax[d] += reg_active[k];
+    }
   }
-  if (!SW.chol.factor(na, SW.Ap.data(), SW.Ai.data(), SW.Ax.data())) return false;
-  x = b;
-  SW.chol.solve(x.data());
+  const VecMap bf(b_active.data(), nr), regf(reg_active.data(), nr);
+  VecMap xf(lambda_active.data(), nr), resf(work.data(), nr);
+  if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
+  xf = bf;
+  SW.chol.solve(xf.data());
   for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
-    SW.active_times(x.data(), res.data());
-    res = b - res + reg.cwiseProduct(x);
-    SW.chol.solve(res.data());
-    x += res;
+    SW.active_times(xf.data(), resf.data());
+    resf = bf - resf + regf.cwiseProduct(xf);
+    SW.chol.solve(resf.data());
+    xf += resf;
   }
   return true;
 }

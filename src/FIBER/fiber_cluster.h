@@ -96,11 +96,12 @@ struct ClusterResult {
 //   S = W_cc + C_c - sum_K (L^-1 B_K)^T (L^-1 B_K),   B_K = J_K M J_c^T,
 // built once for all candidate rows (one forward sweep per contact row and
 // fiber, from the first joint the row touches); each active-set pass
-// factorises only the active rows of S (dense up to schur_dense_max rows,
-// else the supernodal sparse Cholesky of fiber_sparse_cholesky.h, in one
-// fill-reducing order of the contacts per solve: AMD, kept while the
-// contacts share the same fibers), and the joints follow from two solves
-// per fiber.
+// factorises the active rows of S (dense up to schur_dense_max rows, else
+// the supernodal sparse Cholesky of fiber_sparse_cholesky.h over all the
+// candidate rows, inactive ones as identity rows, so that its analysis is
+// kept across passes and solves while the contacts stay; in one
+// fill-reducing order of the contacts: AMD, kept while the contacts share
+// the same fibers), and the joints follow from two solves per fiber.
 // A contact row is a direction d with the levers r of its two bodies: it
 // asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
 // the body velocities u = M (d, r x d) it causes. Friction rows carry a
@@ -140,6 +141,7 @@ class ClusterSolver {
   struct Coupling {                // row r on chain K: Yt = L_K^-1 B_K(:, r) at pool
     int chain, row;
     size_t pool;
+    int from;                      // Yt is zero before this joint block
   };
 
   // per call, in the order of solve()
@@ -172,6 +174,9 @@ class ClusterSolver {
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;
   std::vector<double> pool;
+  std::vector<int> dot_with;                         // build_schur: couplings of one chain dotted at once
+  std::vector<const double *> dot_v;
+  std::vector<double> dot_out, dot_w;
   std::vector<const ClusterBody *> body;
   std::vector<Vec6> V0, V, Vk, g, g_hinge, gen, field;
   std::vector<char> stick, pressed;

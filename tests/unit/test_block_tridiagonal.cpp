@@ -106,6 +106,47 @@ TEST(BlockTridiagonal, HingeMatrixIsJMJtPlusComplianceAndSolves)
   for (int n : {2, 3, 5, 20, 50}) check_assembly_and_solve<6>(n, rng);
 }
 
+template <int B> void check_weighted_dots(int n, int j0, std::mt19937 &rng)
+{
+  // u^T W^-1 v_k from the forward sweeps of u (zero before block j0) and v_k
+  const RandomChain c(n, rng);
+  const int nj = n - 1;
+  BlockTridiagonal<B> W;
+  W.resize(nj);
+  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
+  std::vector<TridiagonalFactor<B>> f(nj);
+  ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f.data()));
+  const Eigen::MatrixXd D = c.dense(B);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int m = 7;    // one group of four and a remainder of three
+  Eigen::MatrixXd V(B * nj, m);
+  for (int i = 0; i < V.size(); i++) V.data()[i] = g(rng);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(B * nj);
+  for (int i = B * j0; i < B * nj; i++) u[i] = g(rng);
+  const Eigen::VectorXd expect = V.transpose() * D.ldlt().solve(u);
+  Eigen::VectorXd wu = u;
+  forward_block_tridiagonal<B>(nj, f.data(), wu.data(), j0);
+  Eigen::MatrixXd WV = V;
+  std::vector<const double *> v(m);
+  for (int k = 0; k < m; k++) {
+    forward_block_tridiagonal<B>(nj, f.data(), WV.col(k).data(), 0);
+    v[k] = WV.col(k).data();
+  }
+  std::vector<double> out(m), w(B * nj);
+  weighted_dots<B>(nj, f.data(), wu.data(), j0, v.data(), m, out.data(), w.data());
+  for (int k = 0; k < m; k++) EXPECT_LT(std::fabs(out[k] - expect[k]), 1e-9 * expect.norm()) << n << " " << j0 << " " << k;
+}
+
+TEST(BlockTridiagonal, WeightedDotsOfForwardSweepsAreTheInverseForm)
+{
+  std::mt19937 rng(5);
+  for (int n : {2, 5, 20})
+    for (int j0 : {0, (n - 1) / 2 + (n > 2)}) {    // from the first joint, or from one past the middle
+      check_weighted_dots<3>(n, j0, rng);
+      check_weighted_dots<6>(n, j0, rng);
+    }
+}
+
 TEST(BlockTridiagonal, ReportsIndefinitePivot)
 {
   BlockTridiagonal<3> W;
