@@ -159,5 +159,38 @@ def test_a_figure_finds_the_other_sub_step_setting_beside_it():
     check("a table without a sub-steps line is whole steps", c and c[0][0] == "whole steps", repr(c))
 
 
+@test
+def test_fig9_fits_scale_with_their_misfit_and_report_the_common_range():
+    # exact lines sigma = a(Phi) + 0.05 / S_eff with a = 100 Phi^3: intercepts
+    # and beta come back exactly; Phi 0.005 lacks 1/S_eff 400, so the common
+    # range ends at 200; a bent line (chi2/dof > 1) gets errors scaled by
+    # sqrt(chi2/dof)
+    from lammps_fiber.study import fig9
+    stress = []
+    for phi in (0.002, 0.003, 0.005):
+        for inv in (20.0, 50.0, 100.0, 200.0, 400.0):
+            if phi == 0.005 and inv == 400.0:
+                continue
+            stress.append({"phi_volume": phi, "nl3": 1.0, "strain": 10.0, "inv_seff": inv,
+                           "stress": 100.0 * phi ** 3 + 0.05 * inv, "stress_err": 0.01})
+    rows = [fig9._bingham_row(phi, [r for r in stress if r["phi_volume"] == phi]) for phi in (0.002, 0.003, 0.005)]
+    check("exact lines: the intercepts are 100 Phi^3",
+          all(abs(r["intercept"] / (100.0 * r["phi_volume"] ** 3) - 1.0) < 1e-6 for r in rows), repr(rows))
+    fit = fig9._beta_fit(rows)
+    check("exact lines: beta = 3", fit is not None and abs(fit.beta - 3.0) < 1e-6, repr(fit))
+    bent = [dict(r, stress=r["stress"] * (1.0 - 1e-4 * r["inv_seff"])) for r in stress if r["phi_volume"] == 0.002]
+    plain = analysis.bingham_fit([r["inv_seff"] for r in bent], [r["stress"] for r in bent],
+                                 [r["stress_err"] / 1.96 for r in bent])
+    row = fig9._bingham_row(0.002, bent)
+    k = (plain.chi2 / plain.dof) ** 0.5
+    check("a bent line: chi2/dof > 1 and the intercept's error scaled by its square root",
+          k > 1.0 and abs(row["intercept_err"] - k * plain.intercept_err) < 1e-12 * row["intercept_err"],
+          f"{k} {row['intercept_err']} {plain.intercept_err}")
+    common, crows, cfit = fig9._common_range_fits(rows, stress)
+    check("the common range is the 1/S_eff every Phi has", common == [20.0, 50.0, 100.0, 200.0], repr(common))
+    check("exact lines: the same intercepts and beta = 3 on the common range",
+          all(c["n_points"] == 4 and abs(c["intercept"] - r["intercept"]) < 1e-9 for c, r in zip(crows, rows))
+          and abs(cfit.beta - 3.0) < 1e-6, repr(crows))
+
 if __name__ == "__main__":
     sys.exit(main())

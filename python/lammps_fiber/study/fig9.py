@@ -29,6 +29,50 @@ PAPER_BETA = (2.75, 0.8)
 PAPER_ALPHA_STAR = 6e6 * 3.45e-3 ** 4 / 3.5e-10
 
 
+def _bingham_row(phi, rr):
+    """The Bingham line of one volume fraction through its points rr."""
+    rr = sorted(rr, key=lambda r: r["inv_seff"])
+    row = {"phi_volume": phi, "nl3": rr[0]["nl3"], "n_points": len(rr), "strain": rr[0]["strain"]}
+    if len(rr) >= 2:
+        # the points' errors are 95 % half-widths: one sigma is /1.96
+        err = [r["stress_err"] / 1.96 for r in rr]
+        w = err if all(e > 0 and math.isfinite(e) for e in err) else None
+        f = analysis.bingham_fit([r["inv_seff"] for r in rr], [r["stress"] for r in rr], w)
+        chi2_dof = f.chi2 / f.dof if f.dof > 0 else float("nan")
+        # a line that misses its points by more than their errors: its
+        # parameters are no better known than that scatter (Birge ratio)
+        k = math.sqrt(chi2_dof) if w is not None and chi2_dof > 1.0 else 1.0
+        row.update(intercept=f.intercept, intercept_err=k * f.intercept_err, slope=f.slope,
+                   slope_err=k * f.slope_err, chi2_dof=chi2_dof)
+    return row
+
+
+def _beta_fit(rows):
+    """sigma_0* ~ Phi^beta through the rows' intercepts, or None."""
+    good = [r for r in rows if "intercept" in r]
+    if len(good) < 2:
+        return None
+    try:
+        return analysis.power_law_fit([r["phi_volume"] for r in good], [r["intercept"] for r in good],
+                                      [r["intercept_err"] for r in good])
+    except ValueError:
+        return None
+
+
+def _common_range_fits(rows, stress):
+    """The lines of the rows refitted on the 1/S_eff that every one of them
+    has, and beta from them: (that range, its rows, the fit or None)."""
+    if not rows:
+        return [], [], None
+    common = sorted(set.intersection(*[{r["inv_seff"] for r in stress if r["phi_volume"] == row["phi_volume"]}
+                                       for row in rows]))
+    if len(common) < 2:
+        return common, [], None
+    crows = [_bingham_row(row["phi_volume"], [r for r in stress if r["phi_volume"] == row["phi_volume"]
+                                              and r["inv_seff"] in common]) for row in rows]
+    return common, crows, _beta_fit(crows)
+
+
 class Fig9(Study):
     name = "fig9"
     title = "yield stress: sigma_xz L^4/(E_Y I) vs 1/S_eff (Bingham fits) and sigma_0 ~ Phi^beta"
@@ -58,41 +102,33 @@ class Fig9(Study):
             r["stress"] = float(analysis.stress_L4_over_EI(r["eta_sp"], 1.0 / r["inv_seff"]))
             r["stress_err"] = float(analysis.stress_L4_over_EI(r["eta_sp_err"], 1.0 / r["inv_seff"]))
             stress.append(r)
-        rows = []
-        for phi in sorted({r["phi_volume"] for r in stress}):
-            rr = sorted((r for r in stress if r["phi_volume"] == phi), key=lambda r: r["inv_seff"])
-            row = {"phi_volume": phi, "nl3": rr[0]["nl3"], "n_points": len(rr),
-                   "strain": rr[0]["strain"]}
-            if len(rr) >= 2:
-                # the points' errors are 95 % half-widths: one sigma is /1.96
-                err = [r["stress_err"] / 1.96 for r in rr]
-                w = err if all(e > 0 and math.isfinite(e) for e in err) else None
-                f = analysis.bingham_fit([r["inv_seff"] for r in rr], [r["stress"] for r in rr], w)
-                # two points fix the line exactly: its errors then come from the points'
-                row.update(intercept=f.intercept, intercept_err=f.intercept_err, slope=f.slope,
-                           slope_err=f.slope_err, chi2_dof=f.chi2 / f.dof if f.dof > 0 else float("nan"))
-            rows.append(row)
-        fit = None
-        good = [r for r in rows if "intercept" in r]
-        if len(good) >= 2:
-            try:
-                fit = analysis.power_law_fit([r["phi_volume"] for r in good],
-                                             [r["intercept"] for r in good],
-                                             [r["intercept_err"] for r in good])
-            except ValueError:
-                fit = None
+        rows = [_bingham_row(phi, [r for r in stress if r["phi_volume"] == phi])
+                for phi in sorted({r["phi_volume"] for r in stress})]
+        fit = _beta_fit(rows)
+        # the same on the 1/S_eff present at every Phi: the intercepts
+        # depend on the range fitted where the lines bend (a sensitivity)
+        common, crows, cfit = _common_range_fits(rows, stress)
+        for row, c in zip(rows, crows):
+            row["intercept_common"] = c.get("intercept", float("nan"))
+            row["intercept_common_err"] = c.get("intercept_err", float("nan"))
         for r in rows:
+            r["common_inv_seff_max"] = common[-1] if len(common) >= 2 else float("nan")
+            r["beta_common"] = cfit.beta if cfit else float("nan")
+            r["beta_common_err"] = cfit.beta_err if cfit else float("nan")
             r["beta"] = fit.beta if fit else float("nan")
             r["beta_err"] = fit.beta_err if fit else float("nan")
             r["beta_points_dropped"] = fit.dropped if fit else float("nan")
             r["paper_beta"], r["paper_beta_err"] = PAPER_BETA
         cols = ["phi_volume", "nl3", "intercept", "intercept_err", "slope", "slope_err", "chi2_dof",
                 "n_points", "beta", "beta_err", "beta_points_dropped", "paper_beta",
-                "paper_beta_err", "strain"]
+                "paper_beta_err", "strain", "common_inv_seff_max", "intercept_common",
+                "intercept_common_err", "beta_common", "beta_common_err"]
         head = ["intercept, slope: weighted least-squares line stress = intercept + slope / S_eff "
-                "(one-sigma errors, from the points' 95 % half-widths / 1.96); "
+                "(one-sigma errors, from the points' 95 % half-widths / 1.96, scaled by "
+                "sqrt(chi2_dof) where chi2_dof > 1: the lines are not exact); "
                 "beta, beta_err: ln(intercept) vs ln(Phi), weighted, rows with intercept <= 0 "
-                "dropped (beta_points_dropped)"]
+                "dropped (beta_points_dropped); *_common: the same fits on the 1/S_eff that every "
+                "Phi has (up to common_inv_seff_max), the sensitivity of beta to the range fitted"]
         scols = (["phi_volume", "nl3", "inv_seff", "stress", "stress_err", "eta_sp"]
                  + COMMON_COLUMNS)
         return [Table("", cols, rows, head), Table("stress", scols, stress)]
