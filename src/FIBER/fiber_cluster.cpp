@@ -57,8 +57,13 @@ struct ClusterSolver::SchurWork {
   std::vector<int> rank;          // position of each row in the fill-reducing order
   std::vector<int> Pp, Pi;        // upper triangle by position, columns sorted
   std::vector<double> Px;
-  std::vector<int> start, at;     // workspace of assemble
-  std::vector<Entry> bucket;
+  std::vector<int> start, at, by_row, by_column;    // workspace of assemble
+  std::vector<int> dest;                            // entry of Px of each contribution, in the order added
+  std::vector<unsigned long long> kept_ij;          // the positions of the last assembly, in that order
+  static unsigned long long pack(const Entry &e)
+  {
+    return static_cast<unsigned long long>(static_cast<unsigned>(e.i)) << 32 | static_cast<unsigned>(e.j);
+  }
   std::vector<char> active;           // by position: an active row
   std::vector<double> Ax;             // S over all rows, inactive ones as identity rows (pattern Pp, Pi)
   SparseCholesky chol;
@@ -144,35 +149,51 @@ void ClusterSolver::SchurWork::set_order(int nc, const std::vector<int> &contact
 
 void ClusterSolver::SchurWork::assemble()
 {
+  // the same positions in the same order as last time (the contacts and
+  // their rows unchanged, as in most solves of a settled floc): each
+  // contribution straight to its entry, summed in the order added as below
+  const int nt = static_cast<int>(t.size());
+  bool same = nt == static_cast<int>(kept_ij.size()) && nr + 1 == static_cast<int>(Pp.size());
+  for (int k = 0; same && k < nt; k++) same = kept_ij[k] == pack(t[k]);
+  if (same) {
+    std::fill(Px.begin(), Px.end(), 0.0);
+    for (int k = 0; k < nt; k++) Px[dest[k]] += t[k].v;
+    return;
+  }
   // the contributions sorted by column and, within it, by row (two stable
   // counting sorts: by row, then by column), repeated entries summed in the
   // order they were added
-  const int nt = static_cast<int>(t.size());
   start.assign(nr + 1, 0);
   for (const Entry &e : t) start[e.i + 1]++;
   for (int k = 0; k < nr; k++) start[k + 1] += start[k];
-  bucket.resize(nt);
+  by_row.resize(nt);
   at.assign(start.begin(), start.end() - 1);
-  for (const Entry &e : t) bucket[at[e.i]++] = e;
+  for (int k = 0; k < nt; k++) by_row[at[t[k].i]++] = k;
   start.assign(nr + 1, 0);
   for (const Entry &e : t) start[e.j + 1]++;
   for (int k = 0; k < nr; k++) start[k + 1] += start[k];
+  by_column.resize(nt);
   at.assign(start.begin(), start.end() - 1);
-  for (const Entry &e : bucket) t[at[e.j]++] = e;
+  for (const int k : by_row) by_column[at[t[k].j]++] = k;
   Pp.assign(nr + 1, 0);
   Pi.clear();
   Px.clear();
+  dest.resize(nt);
+  kept_ij.resize(nt);
   for (int j = 0; j < nr; j++) {
-    for (int k = start[j]; k < start[j + 1]; k++) {
-      if (static_cast<int>(Pi.size()) > Pp[j] && Pi.back() == t[k].i) {
-        Px.back() += t[k].v;
+    for (int q = start[j]; q < start[j + 1]; q++) {
+      const Entry &e = t[by_column[q]];
+      if (static_cast<int>(Pi.size()) > Pp[j] && Pi.back() == e.i) {
+        Px.back() += e.v;
       } else {
-        Pi.push_back(t[k].i);
-        Px.push_back(t[k].v);
+        Pi.push_back(e.i);
+        Px.push_back(e.v);
       }
+      dest[by_column[q]] = static_cast<int>(Px.size()) - 1;
     }
     Pp[j + 1] = static_cast<int>(Pi.size());
   }
+  for (int k = 0; k < nt; k++) kept_ij[k] = pack(t[k]);
 }
 
 void ClusterSolver::SchurWork::active_times(const double *x, double *out) const

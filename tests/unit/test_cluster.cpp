@@ -332,35 +332,48 @@ TEST(Cluster, ImplicitNormalForce)
   EXPECT_EQ(s.iterations, 2);
 }
 
-TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
-{
-  // five parallel 12-segment chains side by side, each segment touching its
-  // neighbours in the next chain: 48 contacts with implicit normal and
-  // friction rows; the same solve with S dense and sparse
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+namespace {
+// five parallel 12-segment chains side by side, each segment touching its
+// neighbours in the next chain: 48 contacts with implicit normal and
+// friction rows; shift moves the bodies across the flow a little
+struct ChainRaft {
   std::vector<ClusterBody> bodies;
   std::vector<ClusterJoint> joints;
   std::vector<ClusterContact> contacts;
-  const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
-  for (int c = 0; c < 5; c++)
-    for (int s = 0; s < 12; s++) {
-      const Eigen::Vector3d x(2.0 * s, 0.0, 0.21 * c);
-      bodies.push_back(body(x, Eigen::Vector3d::UnitX(), Eigen::Vector3d(0.01 * c, 0.02 * std::sin(s), 0.0)));
-      if (s > 0) {
-        ClusterJoint J;
-        J.a = 12 * c + s - 1;
-        J.b = 12 * c + s;
-        set_hinge(J, q, q, Eigen::Quaterniond::Identity(), 5.0, 3.0, true, 0.01);
-        joints.push_back(J);
+  explicit ChainRaft(double shift = 0.0)
+  {
+    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
+    for (int c = 0; c < 5; c++)
+      for (int s = 0; s < 12; s++) {
+        const Eigen::Vector3d x(2.0 * s, shift * c, 0.21 * c);
+        bodies.push_back(body(x, Eigen::Vector3d::UnitX(), Eigen::Vector3d(0.01 * c, 0.02 * std::sin(s), 0.0)));
+        if (s > 0) {
+          ClusterJoint J;
+          J.a = 12 * c + s - 1;
+          J.b = 12 * c + s;
+          set_hinge(J, q, q, Eigen::Quaterniond::Identity(), 5.0, 3.0, true, 0.01);
+          joints.push_back(J);
+        }
+        if (c > 0) {
+          ClusterContact C{12 * (c - 1) + s, 12 * c + s, {0.3, shift, 0.105}, {0.3, 0, -0.105}, {0, 0, 1}, 0.5, 20.0, 0.0,
+                           Eigen::Vector3d::Zero()};
+          C.compliance = 0.1;
+          contacts.push_back(C);
+        }
       }
-      if (c > 0) {
-        ClusterContact C{12 * (c - 1) + s, 12 * c + s, {0.3, 0, 0.105}, {0.3, 0, -0.105}, {0, 0, 1}, 0.5, 20.0, 0.0,
-                         Eigen::Vector3d::Zero()};
-        C.compliance = 0.1;
-        contacts.push_back(C);
-      }
-    }
+  }
+};
+}    // namespace
+
+TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
+{
+  // the same solve of a chain raft with S dense and sparse
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const ChainRaft raft;
+  const auto &bodies = raft.bodies;
+  const auto &joints = raft.joints;
+  const auto &contacts = raft.contacts;
   ClusterSolver dense, sparse;
   dense.schur_dense_max = 1 << 30;
   sparse.schur_dense_max = 0;
@@ -381,6 +394,32 @@ TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
   }
   EXPECT_GT(nstick, 0);
   EXPECT_LT(rs.residual, 1e-11);
+}
+
+TEST(Cluster, KeptSparseAssemblyIsTheFreshOne)
+{
+  // a solver that solved these contacts before fills S through the positions
+  // it kept and its factor through the kept analysis: the same bits as a
+  // fresh solver's, for the same configuration and for a moved one (the
+  // same contacts, new values)
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  ClusterSolver kept;
+  kept.schur_dense_max = 0;
+  for (const double shift : {0.0, 0.0, 0.01}) {
+    const ChainRaft raft(shift);
+    ClusterSolver fresh;
+    fresh.schur_dense_max = 0;
+    ClusterResult rk, rf;
+    kept.solve(flow, raft.bodies, raft.joints, raft.contacts, rk);
+    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    ASSERT_TRUE(rk.ok && rf.ok);
+    EXPECT_EQ(rk.iterations, rf.iterations);
+    for (size_t s = 0; s < raft.bodies.size(); s++) {
+      EXPECT_EQ(rk.Fc[s], rf.Fc[s]) << shift << " " << s;
+      EXPECT_EQ(rk.Tc[s], rf.Tc[s]) << shift << " " << s;
+    }
+  }
 }
 
 TEST(Cluster, StartFromAnEarlierActiveSet)
