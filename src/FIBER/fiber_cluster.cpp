@@ -623,15 +623,30 @@ void ClusterSolver::known_forces(const std::vector<ClusterContact> &contacts)
 bool ClusterSolver::solve_active(int na)
 {
   const int nr = static_cast<int>(rows.size());
-  b_active.resize(na);
-  reg_active.assign(na, 0.0);
-  lambda_active.resize(na);
-  work.resize(na);
-  for (int i = 0; i < nr; i++)
-    if (active_index[i] >= 0) b_active[active_index[i]] = b_contact[i];
-  const VecMap b(b_active.data(), na), reg(reg_active.data(), na);
-  VecMap x(lambda_active.data(), na), res(work.data(), na);
-  if (nr <= schur_dense_max) {
+  const bool dense = nr <= schur_dense_max;
+  // dense: the active rows alone; sparse: all candidate rows in the order of
+  // S, so that the pattern (and with it the factor's analysis) stays while
+  // the contacts do, an inactive row an identity row (unit diagonal, zero
+  // couplings, zero right-hand side), which leaves the active rows' factor as
+  // it is and its lambda exactly 0
+  const int n = dense ? na : nr;
+  auto &SW = *schur;
+  if (!dense) SW.active.assign(nr, 0);
+  b_active.assign(n, 0.0);
+  reg_active.assign(n, 0.0);
+  lambda_active.resize(n);
+  work.resize(n);
+  for (int r = 0; r < nr; r++) {
+    if (active_index[r] < 0) continue;
+    if (!dense) {
+      active_index[r] = SW.rank[r];
+      SW.active[SW.rank[r]] = 1;
+    }
+    b_active[active_index[r]] = b_contact[r];
+  }
+  const VecMap b(b_active.data(), n), reg(reg_active.data(), n);
+  VecMap x(lambda_active.data(), n), res(work.data(), n);
+  if (dense) {
     S_active.resize(static_cast<size_t>(na) * na);
     S_factor.resize(static_cast<size_t>(na) * na);
     MatMap A(S_active.data(), na, na);
@@ -656,24 +671,8 @@ bool ClusterSolver::solve_active(int na)
     }
     return true;
   }
-  // all candidate rows in the order of S, so that the pattern (and with it
-  // the factor's analysis) stays while the contacts do: an inactive row is an
-  // identity row (unit diagonal, zero couplings, zero right-hand side), which
-  // leaves the active rows' factor as it is and its lambda exactly 0; friction
-  // rows regularised on the diagonal (the last entry of each column)
-  auto &SW = *schur;
-  SW.active.assign(nr, 0);
-  for (int r = 0; r < nr; r++)
-    if (active_index[r] >= 0) SW.active[SW.rank[r]] = 1;
-  b_active.assign(nr, 0.0);
-  reg_active.assign(nr, 0.0);
-  lambda_active.resize(nr);
-  work.resize(nr);
-  for (int r = 0; r < nr; r++)
-    if (active_index[r] >= 0) {
-      active_index[r] = SW.rank[r];
-      b_active[SW.rank[r]] = b_contact[r];
-    }
+  // S over all rows, the inactive ones as identity rows; friction rows
+  // regularised on the diagonal (the last entry of each column)
   SW.Ax.resize(SW.Px.size());
   for (int k = 0; k < nr; k++) {
     const bool on = SW.active[k];
@@ -688,16 +687,14 @@ bool ClusterSolver::solve_active(int na)
       SW.Ax[d] += reg_active[k];
     }
   }
-  const VecMap bf(b_active.data(), nr), regf(reg_active.data(), nr);
-  VecMap xf(lambda_active.data(), nr), resf(work.data(), nr);
   if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
-  xf = bf;
-  SW.chol.solve(xf.data());
+  x = b;
+  SW.chol.solve(x.data());
   for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
-    SW.active_times(xf.data(), resf.data());
-    resf = bf - resf + regf.cwiseProduct(xf);
-    SW.chol.solve(resf.data());
-    xf += resf;
+    SW.active_times(x.data(), res.data());
+    res = b - res + reg.cwiseProduct(x);
+    SW.chol.solve(res.data());
+    x += res;
   }
   return true;
 }
