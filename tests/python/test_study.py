@@ -192,5 +192,45 @@ def test_fig9_fits_scale_with_their_misfit_and_report_the_common_range():
           all(c["n_points"] == 4 and abs(c["intercept"] - r["intercept"]) < 1e-9 for c, r in zip(crows, rows))
           and abs(cfit.beta - 3.0) < 1e-6, repr(crows))
 
+
+@test
+def test_kept_points_reduce_again_without_their_directories():
+    import shutil
+    a = os.path.join(TMP, "kept_a")
+    args = ["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2"]
+    r = study(args + ["--out", a])
+    check("a point runs and is kept (exit 0, fig6_points.json)",
+          r.returncode == 0 and os.path.exists(os.path.join(a, "fig6_points.json")), r.stdout[-500:] + r.stderr[-500:])
+    b = os.path.join(TMP, "kept_b")
+    os.makedirs(b)
+    shutil.copy(os.path.join(a, "fig6_points.json"), b)
+    r = study(args + ["--out", b])
+    _, rows_a = read_csv(os.path.join(a, "fig6.csv"))
+    head_b, rows_b = read_csv(os.path.join(b, "fig6.csv"))
+    check("only the kept file: the point is not run again and gives the same row",
+          r.returncode == 0 and not os.path.exists(os.path.join(b, "fig6", "u_mu5_s1")) and rows_a == rows_b
+          and "taken from fig6_points.json" in r.stdout, r.stdout[-500:] + r.stderr[-500:])
+    check("the header says which points are kept and what ran them",
+          any("1 of the 1 points from fig6_points.json" in h and "run by: FIBER" in h for h in head_b), "\n".join(head_b))
+    r = study(args + ["--out", b, "--window-from", "0.25"])
+    check("another averaging window of a kept point is refused, with the window it has (exit 2)",
+          r.returncode == 2 and "--window-from 0.5" in r.stderr and "Traceback" not in r.stderr, r.stderr[-400:])
+    c = os.path.join(TMP, "kept_c")
+    os.makedirs(c)
+    shutil.copy(os.path.join(a, "fig6_points.json"), c)
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "3", "--out", c])
+    check("a kept entry of another run (strain 2, not 3) is not used: the point runs",
+          r.returncode == 0 and os.path.exists(os.path.join(c, "fig6", "u_mu5_s1", "done.json")), r.stdout[-500:])
+
+
+@test
+def test_only_runs_the_points_in_the_order_given():
+    from types import SimpleNamespace as P
+    from lammps_fiber.study.driver import only_order
+    pts = [P(name=n) for n in ("a_mu0_s1", "a_mu20_s1", "b_mu0_s1", "b_mu20_s1", "c_mu0_s1")]
+    got = [p.name for p in only_order(pts, ["c_mu0_s1", "b_", "a_mu0"])]
+    check("--only runs its points in the order given, a prefix's points in the study's order",
+          got == ["c_mu0_s1", "b_mu0_s1", "b_mu20_s1", "a_mu0_s1"] and len(got) == 4, repr(got))
+
 if __name__ == "__main__":
     sys.exit(main())

@@ -65,7 +65,7 @@ def _parser():
     ap.add_argument("--checkpoint", type=float,
                     help="strain between restart files (default 50, --quick half the strain)")
     ap.add_argument("--only", nargs="+", metavar="POINT",
-                    help="run only these points (names or name prefixes, see --list)")
+                    help="run only these points, in this order (names or name prefixes, see --list)")
     ap.add_argument("--list", action="store_true", help="list the points and exit")
     ap.add_argument("--exe", nargs="?", const="auto", default=None,
                     help="run the lmp_fiber executable (default path: $FIBER_BUILD_DIR or "

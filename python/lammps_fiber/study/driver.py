@@ -8,6 +8,10 @@ Layout of the output directory OUT:
   OUT/TAG.csv, OUT/TAG.png             the study's table and figure (TAG = FIG,
                                        FIG_friction_gap, FIG_substep<E>, ...)
   OUT/TAG_<suffix>.csv                 further tables (g(r) curves, ...)
+  OUT/TAG_points.json                  the steady-state values of every finished
+                                       suspension point (study.kept): a point
+                                       with no directory is taken from it, so
+                                       a study grows over runs on other machines
   OUT/TAG/<point>/                     one directory per point (spec.json,
                                        data file, inputs, logs, samples,
                                        the newest checkpoint restart.<step>.lmp)
@@ -25,7 +29,9 @@ from dataclasses import dataclass, field
 from .. import _repo_root
 from .point import Point, last_step, part_files
 from .report import fiber_version, write_csv
+from .kept import KeptPoint, entry_of, kept_path, load_kept, write_kept
 from .results import load_point
+from .rows import point_values
 from .base import CONTACTS, ERRORS
 from .rows import FLOC_NOTE
 
@@ -132,6 +138,43 @@ def _prepare(points, base, opts):
                          f"or another --out")
 
 
+def _kept_points(points, kept, base, avg_from):
+    """name -> KeptPoint for the points that have no directory in base and a
+    kept entry of the same run, averaged over the same window."""
+    out = {}
+    for p in points:
+        e = kept.get(p.name)
+        if e is None or os.path.exists(os.path.join(base, p.name)):
+            continue
+        if not Point.from_dict(e["spec"]).same_run(p):
+            continue
+        if abs(e.get("avg_from", avg_from) - avg_from) > 1e-12:
+            raise StudyError(f"{p.name} is kept averaged over strain >= {e['avg_from']:g} x its strain, not "
+                             f"{avg_from:g} x; its samples are gone (no directory in {base}), so it "
+                             f"cannot be averaged again: give --window-from {e['avg_from']:g}")
+        out[p.name] = KeptPoint(e)
+    return out
+
+
+def _keep(results, kept, base, out, tag, opts):
+    """Write OUT/TAG_points.json: the kept entries read, those of the
+    suspension points loaded from their directories in their place (a
+    point's newest run wins)."""
+    fresh = {}
+    for name, res in results.items():
+        if isinstance(res, KeptPoint) or res.point.scene.kind != "suspension":
+            continue
+        run_by = None
+        try:
+            with open(os.path.join(base, name, "done.json")) as fh:
+                run_by = json.load(fh).get("version")
+        except (OSError, ValueError):
+            pass
+        fresh[name] = dict(entry_of(res, point_values(res), run_by, fiber_version()), avg_from=opts.avg_from)
+    if fresh:
+        write_kept(kept_path(out, tag), tag, {**kept, **fresh})
+
+
 def _worker_env():
     env = dict(os.environ)
     pydir = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -208,6 +251,16 @@ def _run_points(points, base, opts, progress, tag):
     return failed
 
 
+def only_order(points, only):
+    """The points selected by --only, in the order the user gave them (so a
+    queue can put its cheap points first); the points one entry selects (a
+    prefix) keep the study's order among themselves."""
+    def first(p):
+        return next((i for i, o in enumerate(only) if p.name == o or p.name.startswith(o)), None)
+    chosen = [(first(p), k, p) for k, p in enumerate(points)]
+    return [p for i, _, p in sorted(c for c in chosen if c[0] is not None)]
+
+
 def run_study(study, opts, progress=None):
     """Run the study with the given Options. Returns an Outcome; raises
     StudyError for a request that cannot be carried out."""
@@ -217,10 +270,12 @@ def run_study(study, opts, progress=None):
     if opts.friction != "loaded" and not study.uses_friction_range:
         raise StudyError(f"{study.name} has no friction-range variant (only fig4 and fig6 do)")
     points = study.points(opts)
+    run_order = points
     if opts.only:
-        points = [p for p in points if any(p.name == o or p.name.startswith(o) for o in opts.only)]
-        if not points:
+        run_order = only_order(points, opts.only)
+        if not run_order:
             raise StudyError(f"--only {' '.join(opts.only)} selects no point of {study.name}")
+        points = [p for p in points if p in run_order]    # the study's order, for the tables
     names = [p.name for p in points]
     if len(set(names)) != len(names):
         raise StudyError(f"{study.name}: point names are not unique")
@@ -231,23 +286,32 @@ def run_study(study, opts, progress=None):
                              f"{p.sample:g} strain); the steady-state detection needs at least 20: give "
                              f"--strain {20 * p.sample:g} or more")
     base = os.path.join(out, tag)
-    _prepare(points, base, opts)
+    kept = {} if opts.overwrite else load_kept(kept_path(out, tag))
+    from_kept = _kept_points(points, kept, base, opts.avg_from)
+    _prepare([p for p in points if p.name not in from_kept], base, opts)
     strains = sorted({p.nsteps * p.dt for p in points})
     progress.line(f"{tag}: {study.title}; {len(points)} points, strain "
                   f"{', '.join(f'{s:g}' for s in strains)} each, dt gdot {points[0].dt:g}; "
                   f"output {out}")
-    failed = _run_points(points, base, opts, progress, tag)
+    if from_kept:
+        progress.line(f"{tag}: {len(from_kept)} of them finished in an earlier run and are taken from "
+                      f"{os.path.basename(kept_path(out, tag))} (no directory in {base})")
+    failed = _run_points([p for p in run_order if p.name not in from_kept], base, opts, progress, tag)
     outcome = Outcome(tag, failed=failed)
     bad = {n for n, _ in failed}
     results = {}
     for p in points:
-        if p.name not in bad:
+        if p.name in from_kept:
+            results[p.name] = from_kept[p.name]
+        elif p.name not in bad:
             results[p.name] = load_point(os.path.join(base, p.name), opts.avg_from)
     outcome.results = results
     if not results:
         return outcome
+    _keep(results, kept, base, out, tag, opts)
     tables = study.reduce(opts, [p for p in points if p.name in results], results)
     cost = [r.wall_per_strain for r in results.values()]
+    n_kept = len(from_kept)
     head = [f"{fiber_version()}: python3 -m lammps_fiber.study {study.name}"
             + (f" ({' '.join(opts.argv)})" if opts.argv else ""),
             f"{study.name}: {study.title}"]
@@ -263,6 +327,10 @@ def run_study(study, opts, progress=None):
              CONTACTS, ERRORS,
              f"LAMMPS loop time per strain unit: {min(cost):.3g} - {max(cost):.3g} s "
              f"(this machine)"]
+    if n_kept:
+        builds = sorted({r.run_by or "not recorded" for r in from_kept.values()})
+        head.append(f"{n_kept} of the {len(results)} points from {os.path.basename(kept_path(out, tag))} "
+                    f"(finished in earlier runs; run by: {'; '.join(builds)})")
     for t in tables:
         path = os.path.join(out, f"{tag}{('_' + t.suffix) if t.suffix else ''}.csv")
         notes = [FLOC_NOTE] if "floc" in t.columns else []

@@ -196,9 +196,10 @@ def run_point(d):
             raise PointError(f"{d}: LAMMPS stopped at step {end}, not {point.nsteps} "
                              f"(see {os.path.join(d, f'log.part{part}')})")
         wall = time.time() - t0
+        from .report import fiber_version
         with open("done.json", "w") as fh:
             json.dump({"steps": point.nsteps, "strain": point.nsteps * point.dt,
-                       "wall_last_part": wall, "parts": part + 1}, fh)
+                       "wall_last_part": wall, "parts": part + 1, "version": fiber_version()}, fh)
         return wall
     finally:
         os.chdir(here)

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from .. import analysis
+from .kept import KeptPoint
 
 __all__ = ["point_values", "combine", "columns", "COMMON_COLUMNS", "FLOC_MIN_PAIRS", "FLOC_NOTE"]
 
@@ -40,7 +41,9 @@ _COMBINED = [("eta_sp", "eta_sp_err"), ("n1", "n1_err"), ("n_c", None), ("n_c_lo
 def point_values(res):
     """Steady-state values of one suspension point (PointResult): the means,
     1.96 x the blocking standard error of eta_sp and N1, g(0.01 L) over the
-    window's frames and the floc criterion."""
+    window's frames and the floc criterion; of a KeptPoint, its kept values."""
+    if isinstance(res, KeptPoint):
+        return dict(res.values)
     v = {name: res.value(name) for name in ("eta_sp", "n1", "n_c", "n_c_loaded",
                                             "sticking_per_fiber", "mean_dtheta", "eta_sp_sb")}
     v["eta_sp_err"] = 1.96 * res.error("eta_sp")
