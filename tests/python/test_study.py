@@ -224,6 +224,27 @@ def test_kept_points_reduce_again_without_their_directories():
 
 
 @test
+def test_the_floc_criterion_decides_only_outside_the_error_of_g():
+    from lammps_fiber.study.base import Options
+    from lammps_fiber.study.kept import KeptPoint
+    from lammps_fiber.study.rows import combine
+    from lammps_fiber.study import get_study
+    pts = [p for p in get_study("fig6").points(Options()) if p.params["seed"] == 1][:5]
+    base = {"eta_sp": 0.1, "n1": 0.0, "n_c": 1.0, "n_c_loaded": 0.5, "sticking_per_fiber": 0.1,
+            "mean_dtheta": 0.0, "eta_sp_sb": float("nan"), "eta_sp_err": 0.01, "n1_err": 0.01,
+            "largest_cluster_frac": 0.1, "strain": 5.0, "window_from": 2.5, "window_to": 5.0, "steady": 1,
+            "n_fibers": 20, "cost_s_per_strain": 0.1}
+    cases = [(33.0, 2.0, 50.0, 1), (0.7, 0.6, 50.0, 0), (3.2, 4.0, 50.0, None), (5.0, 1.0, 5.0, None),
+             (2.5, 0.4, 50.0, 0)]
+    results = {p.name: KeptPoint({"spec": p.to_dict(), "values": dict(base, g_001L=g, g_001L_err=e, floc_pairs=n)})
+               for p, (g, e, n, _) in zip(pts, cases)}
+    rows = [r for _, r in combine(pts, results, lambda q: (q["shape"], q["mu_s"]))]
+    got = [None if r["floc"] != r["floc"] else r["floc"] for r in rows]
+    check("floc: 1 (33 +- 2), 0 (0.7 +- 0.6), undecided (3.2 +- 4: 3 within the error; 5 +- 1 with 5 ideal "
+          "pairs), 0 (2.5 +- 0.4)", got == [c[3] for c in cases], repr(got))
+
+
+@test
 def test_only_runs_the_points_in_the_order_given():
     from types import SimpleNamespace as P
     from lammps_fiber.study.driver import only_order

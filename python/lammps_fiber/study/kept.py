@@ -18,6 +18,8 @@ import json
 import math
 import os
 
+import numpy as np
+
 from .point import Point
 
 __all__ = ["KeptPoint", "kept_path", "load_kept", "write_kept", "entry_of"]
@@ -43,7 +45,7 @@ class KeptPoint:
     def pair_distribution(self, r_max_over_L=None, expected=False):
         if self.gr is None or r_max_over_L is not None:
             return None
-        r, g, err, ideal = ([float(x) for x in col] for col in self.gr)
+        r, g, err, ideal = (np.array(col, dtype=float) for col in self.gr)
         return (r, g, err, ideal) if expected else (r, g, err)
 
 

@@ -14,7 +14,8 @@ __all__ = ["point_values", "combine", "columns", "COMMON_COLUMNS", "FLOC_MIN_PAI
 FLOC_MIN_PAIRS = 10.0
 FLOC_NOTE = ("floc: 1 if g(0.01 L) >= 3 (Schmid et al. 2000), g(0.01 L) taken over r < 0.02 L and "
              "the window's frames; nan where a homogeneous suspension would put fewer than "
-             f"{FLOC_MIN_PAIRS:g} pairs there (too few fibers x frames to decide)")
+             f"{FLOC_MIN_PAIRS:g} pairs there (too few fibers x frames to decide) or where 3 lies "
+             "within the 95 % interval g_001L +- g_001L_err (blocks of the window's frames)")
 
 # what every suspension row carries after the study's own columns
 COMMON_COLUMNS = ["eta_sp_err", "n1", "n1_err", "n_c", "n_c_loaded", "sticking_per_fiber",
@@ -49,7 +50,7 @@ def point_values(res):
     v["eta_sp_err"] = 1.96 * res.error("eta_sp")
     v["n1_err"] = 1.96 * res.error("n1")
     g, ge, ideal = res.floc()
-    v["g_001L"], v["g_001L_err"], v["floc_pairs"] = g, ge, ideal
+    v["g_001L"], v["g_001L_err"], v["floc_pairs"] = g, 1.96 * ge, ideal    # 95 %, as the other errors
     v["largest_cluster_frac"] = res.value("largest_cluster") / (res.n_fibers * res.point.scene.nseg)
     t0, t1 = res.window
     a = res.avg["eta_sp"]
@@ -94,10 +95,12 @@ def combine(points, results, key):
         row["g_001L_err"] = (vals[0]["g_001L_err"] if len(vals) == 1 else
                              analysis.replicate_mean([v["g_001L"] for v in vals])[1])
         # the criterion decides only where a homogeneous suspension would put
-        # enough pairs in r < 0.02 L over the window (Poisson error <= 1/3)
+        # enough pairs in r < 0.02 L over the window (Poisson error <= 1/3),
+        # and where the 95 % interval of g(0.01 L) lies on one side of 3
         ideal = sum(v["floc_pairs"] for v in vals)
-        row["floc"] = (int(analysis.is_flocculated(g)) if math.isfinite(g) and ideal >= FLOC_MIN_PAIRS
-                       else float("nan"))
+        decided = (math.isfinite(g) and ideal >= FLOC_MIN_PAIRS
+                   and abs(g - analysis.FLOC_THRESHOLD) > row["g_001L_err"])
+        row["floc"] = int(analysis.is_flocculated(g)) if decided else float("nan")
         for name in ("strain", "window_from", "window_to", "n_fibers"):
             row[name] = vals[0][name]
         row["nl3_actual"] = row["n_fibers"] / row["zeta"] ** 3      # N_fib rounds nL^3 zeta^3
