@@ -24,7 +24,9 @@ foreach(t errors mpi fuzz install)
   set_tests_properties(${t} PROPERTIES TIMEOUT 900
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
 endforeach()
-set_tests_properties(mpi PROPERTIES LABELS mpi)
+# 4 ranks oversubscribed on 2 cores: ~110 s idle, ~800 s beside other jobs;
+# the timeout is a guard against hangs, not a measure of speed
+set_tests_properties(mpi PROPERTIES LABELS mpi TIMEOUT 1800)
 # frictional suspensions at reduced strain: stability, paper Figs. 4 and 5 (~10 min)
 add_test(NAME friction_validation COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_friction_validation.py)
 set_tests_properties(friction_validation PROPERTIES TIMEOUT 3600 LABELS validation
