@@ -709,29 +709,35 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
 {
   const int nc = static_cast<int>(contacts.size()), nr = static_cast<int>(rows.size());
   const int nb = static_cast<int>(body.size());
-  known_forces(contacts);
-  mobility_times(g, Vk);
-  for (int s = 0; s < nb; s++) Vk[s] += V0[s];
-  // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk); their velocities M J^T z
-  gen.assign(nb, Vec6::Zero());
-  for (int K = 0; K < nchains; K++) {
-    const Chain &c = *chains[K];
-    double *z = &zJ[c.off];
-    chain_rows(K, Vk, z);
-    for (int i = 0; i < c.n; i++) z[i] = rhsJ[c.off + i] - z[i];
-    c.solve(z);
-    add_chain_forces(K, z, gen);
+  if (known_changed) {
+    known_forces(contacts);
+    g_known = g;
+    mobility_times(g, Vk);
+    for (int s = 0; s < nb; s++) Vk[s] += V0[s];
+    // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk); their velocities M J^T z
+    gen.assign(nb, Vec6::Zero());
+    for (int K = 0; K < nchains; K++) {
+      const Chain &c = *chains[K];
+      double *z = &zJ[c.off];
+      chain_rows(K, Vk, z);
+      for (int i = 0; i < c.n; i++) z[i] = rhsJ[c.off + i] - z[i];
+      c.solve(z);
+      add_chain_forces(K, z, gen);
+    }
+    mobility_times(gen, V);
+    for (int s = 0; s < nb; s++) V[s] += Vk[s];
+    // contacts: b_r = rhs_r - J_r Vk - B(:, r)^T z = rhs_r - J_r (Vk + M J^T z)
+    b_contact.resize(nr);
+    for (int r = 0; r < nr; r++) b_contact[r] = rows[r].rhs - row_times(r, contacts, V);
+    known_changed = false;
+  } else {
+    g = g_known;    // Vk, zJ and b_contact are the last pass's
   }
-  mobility_times(gen, V);
-  for (int s = 0; s < nb; s++) V[s] += Vk[s];
-  // contacts: b_r = rhs_r - J_r Vk - B(:, r)^T z = rhs_r - J_r (Vk + M J^T z)
   int na = 0;
-  b_contact.resize(nr);
   active_index.assign(nr, -1);
   for (int r = 0; r < nr; r++) {
     Row &R = rows[r];
     R.active = R.normal ? pressed[R.contact] : stick[R.contact];
-    b_contact[r] = R.rhs - row_times(r, contacts, V);
     if (R.active) active_index[r] = na++;
   }
   lambda_contact.assign(nr, 0.0);
@@ -774,6 +780,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
       if (contacts[c].fn + dfn[c] < 0.0) {
         pressed[c] = 0;
         changed = true;
+        known_changed = true;    // its normal force is now a known force
       }
     }
   for (int c = 0; c < nc; c++) {
@@ -789,6 +796,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
       // kinetic force: along the stick force (which opposed the sliding it
       // prevented), at the kinetic bound; mu_k = 0 (the paper) drops it
       slip_force[c] = C.mu_k * std::max(fnow, 0.0) * f.normalized();
+      if (!slip_force[c].isZero(0.0)) known_changed = true;
     }
   }
   return true;
@@ -878,6 +886,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   set_rows(contacts);
   set_couplings(contacts);
   build_schur(contacts);
+  known_changed = true;
   for (int pass = 0; pass <= 2 * nc; pass++) {
     out.iterations = pass + 1;
     bool changed = false;

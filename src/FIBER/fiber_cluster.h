@@ -178,8 +178,11 @@ class ClusterSolver {
   std::vector<const double *> dot_v;
   std::vector<double> dot_out, dot_w;
   std::vector<const ClusterBody *> body;
-  std::vector<Vec6> V0, V, Vk, g, g_hinge, gen, field;
+  std::vector<Vec6> V0, V, Vk, g, g_hinge, g_known, gen, field;
   std::vector<char> stick, pressed;
+  // a pass whose known forces are those of the pass before (mu_k = 0 and no
+  // implicit normal released) keeps that pass's Vk, zJ and b_contact
+  bool known_changed = true;
   std::vector<Eigen::Vector3d> slip_force;
   std::vector<Eigen::Matrix<double, 3, 2>> tangents;
   // buffers that Eigen's dynamic-size kernels work on are aligned

@@ -71,6 +71,9 @@ TEST(Cluster, SlipObeysTheCoulombBound)
   EXPECT_FALSE(rk.contacts[0].stick);
   EXPECT_NEAR(rk.contacts[0].f.norm(), 0.25 * needed, 1e-14);
   EXPECT_LT(rk.contacts[0].f.dot(rk.contacts[0].slip), 0.0);
+  // ... which slows the sliding: the pass after the release solves with it
+  // (its known forces changed, so the joints and contact rows are solved again)
+  EXPECT_LT(rk.contacts[0].slip.norm(), r.contacts[0].slip.norm() - 1e-9);
 }
 
 TEST(Cluster, ZeroStaticFrictionIsFrictionless)
