@@ -245,6 +245,33 @@ def test_the_floc_criterion_decides_only_outside_the_error_of_g():
 
 
 @test
+def test_fig9_reduces_kept_points_and_a_phi_with_one_point_has_no_line():
+    # exact Bingham lines stress = 100 Phi^3 + 0.05/S_eff at Phi 0.002-0.007
+    # (stress = eta_sp / S_eff), and Phi 0.01 at 1/S_eff 100 only
+    from lammps_fiber.study import get_study
+    from lammps_fiber.study.base import Options
+    from lammps_fiber.study.kept import KeptPoint
+    st, opts = get_study("fig9"), Options(substep=2.0, drift=5e-4)
+    pts = [p for p in st.points(opts) if p.params["seed"] == 1
+           and (p.scene.phi_volume < 0.0099 or p.params["inv_seff"] == 100.0)]
+    results = {}
+    for p in pts:
+        phi, inv = p.scene.phi_volume, p.params["inv_seff"]
+        eta = (100.0 * phi ** 3 + 0.05 * inv) / inv
+        v = {"eta_sp": eta, "eta_sp_err": 1e-3 * eta, "n1": 0.0, "n1_err": 0.0, "n_c": 1.0, "n_c_loaded": 0.5,
+             "sticking_per_fiber": 0.1, "mean_dtheta": 0.0, "eta_sp_sb": float("nan"), "g_001L": 0.5,
+             "g_001L_err": 0.1, "floc_pairs": 50.0, "largest_cluster_frac": 0.01, "strain": 1500.0,
+             "window_from": 500.0, "window_to": 1500.0, "steady": 1, "n_fibers": 100, "cost_s_per_strain": 0.1}
+        results[p.name] = KeptPoint({"spec": p.to_dict(), "values": v})
+    rows = st.reduce(opts, pts, results)[0].rows
+    one = [r for r in rows if r["phi_volume"] == 0.01][0]
+    check("Phi 0.01 with one point: no line", one["n_points"] == 1 and "intercept" not in one, repr(one))
+    check("beta = 3 from the four lines, on their full and on their common range (all five 1/S_eff)",
+          abs(rows[0]["beta"] - 3.0) < 1e-6 and abs(rows[0]["beta_common"] - 3.0) < 1e-6
+          and rows[0]["common_inv_seff_max"] == 400.0, repr(rows[0]))
+
+
+@test
 def test_only_runs_the_points_in_the_order_given():
     from types import SimpleNamespace as P
     from lammps_fiber.study.driver import only_order

@@ -107,8 +107,10 @@ class Fig9(Study):
         fit = _beta_fit(rows)
         # the same on the 1/S_eff present at every Phi: the intercepts
         # depend on the range fitted where the lines bend (a sensitivity)
-        common, crows, cfit = _common_range_fits(rows, stress)
-        for row, c in zip(rows, crows):
+        # over the Phi that have a line (a Phi not run at two 1/S_eff yet has none)
+        lines = [r for r in rows if r["n_points"] >= 2]
+        common, crows, cfit = _common_range_fits(lines, stress)
+        for row, c in zip(lines, crows):
             row["intercept_common"] = c.get("intercept", float("nan"))
             row["intercept_common_err"] = c.get("intercept_err", float("nan"))
         for r in rows:
@@ -128,7 +130,8 @@ class Fig9(Study):
                 "sqrt(chi2_dof) where chi2_dof > 1: the lines are not exact); "
                 "beta, beta_err: ln(intercept) vs ln(Phi), weighted, rows with intercept <= 0 "
                 "dropped (beta_points_dropped); *_common: the same fits on the 1/S_eff that every "
-                "Phi has (up to common_inv_seff_max), the sensitivity of beta to the range fitted"]
+                "Phi with a line (>= 2 points) has (up to common_inv_seff_max), the sensitivity of "
+                "beta to the range fitted"]
         scols = (["phi_volume", "nl3", "inv_seff", "stress", "stress_err", "eta_sp"]
                  + COMMON_COLUMNS)
         return [Table("", cols, rows, head), Table("stress", scols, stress)]
