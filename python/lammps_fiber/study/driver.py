@@ -31,9 +31,8 @@ from .point import Point, last_step, part_files
 from .report import fiber_version, write_csv
 from .kept import KeptPoint, entry_of, kept_path, load_kept, write_kept
 from .results import load_point
-from .rows import point_values
 from .base import CONTACTS, ERRORS
-from .rows import FLOC_NOTE
+from .rows import FLOC_NOTE, point_values
 
 __all__ = ["StudyError", "Outcome", "run_study", "Progress", "default_out"]
 
@@ -275,7 +274,8 @@ def run_study(study, opts, progress=None):
         run_order = only_order(points, opts.only)
         if not run_order:
             raise StudyError(f"--only {' '.join(opts.only)} selects no point of {study.name}")
-        points = [p for p in points if p in run_order]    # the study's order, for the tables
+        chosen = {p.name for p in run_order}
+        points = [p for p in points if p.name in chosen]    # the study's order, for the tables
     names = [p.name for p in points]
     if len(set(names)) != len(names):
         raise StudyError(f"{study.name}: point names are not unique")
@@ -311,7 +311,6 @@ def run_study(study, opts, progress=None):
     _keep(results, kept, base, out, tag, opts)
     tables = study.reduce(opts, [p for p in points if p.name in results], results)
     cost = [r.wall_per_strain for r in results.values()]
-    n_kept = len(from_kept)
     head = [f"{fiber_version()}: python3 -m lammps_fiber.study {study.name}"
             + (f" ({' '.join(opts.argv)})" if opts.argv else ""),
             f"{study.name}: {study.title}"]
@@ -327,9 +326,9 @@ def run_study(study, opts, progress=None):
              CONTACTS, ERRORS,
              f"LAMMPS loop time per strain unit: {min(cost):.3g} - {max(cost):.3g} s "
              f"(this machine)"]
-    if n_kept:
+    if from_kept:
         builds = sorted({r.run_by or "not recorded" for r in from_kept.values()})
-        head.append(f"{n_kept} of the {len(results)} points from {os.path.basename(kept_path(out, tag))} "
+        head.append(f"{len(from_kept)} of the {len(results)} points from {os.path.basename(kept_path(out, tag))} "
                     f"(finished in earlier runs; run by: {'; '.join(builds)})")
     for t in tables:
         path = os.path.join(out, f"{tag}{('_' + t.suffix) if t.suffix else ''}.csv")

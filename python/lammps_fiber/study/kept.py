@@ -40,7 +40,6 @@ class KeptPoint:
         self.wall_per_strain = float(self.values["cost_s_per_strain"])
         self.gr = entry.get("gr")
         self.run_by = entry.get("run_by")
-        self.source = entry.get("source", "")
 
     def pair_distribution(self, r_max_over_L=None, expected=False):
         if self.gr is None or r_max_over_L is not None:

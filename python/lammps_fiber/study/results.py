@@ -43,6 +43,7 @@ class PointResult:
     com_steps: np.ndarray = None
     com: np.ndarray = None             # (frames, N_fib, 3) fiber centres
     snapshot: str = None               # the dump file of the last part with snapshots, if any
+    _gr: dict = field(default_factory=dict, repr=False)    # pair_distribution's results by its arguments
 
     @property
     def window(self):
@@ -60,6 +61,12 @@ class PointResult:
         (r/L, g, g_err) with bins of 0.02 L up to 0.44 of the cell side (below
         half the smallest width of the sheared cell, tilt <= half a side);
         expected=True adds the ideal-gas pair count per bin."""
+        key = (r_max_over_L, expected)    # the floc bin, the kept entry and fig10 ask again
+        if key not in self._gr:
+            self._gr[key] = self._pair_distribution(r_max_over_L, expected)
+        return self._gr[key]
+
+    def _pair_distribution(self, r_max_over_L, expected):
         sc = self.point.scene
         if self.com is None or len(self.com) == 0:
             return None
