@@ -22,7 +22,7 @@ import numpy as np
 from lammps_fiber import analysis
 from lammps_fiber.study import STUDIES
 from lammps_fiber.study.point import part_files
-from lammps_fiber.study.report import read_csv, sub_step_variants, write_csv
+from lammps_fiber.study.report import default_range_rows, read_csv, sub_step_variants, write_csv
 from lammps_fiber.study.scene import SERIES_COLUMNS
 
 # one U-fiber point of the quick fig6 set, five checkpoints over strain 5
@@ -157,6 +157,38 @@ def test_a_figure_finds_the_other_sub_step_setting_beside_it():
     write_csv(os.path.join(out, "fig5.csv"), cols, [{"theta_eq": 0.4, "eta_sp": 0.3}], ["a table from before --substep"])
     c = sub_step_variants(os.path.join(out, "fig5_substep2.png"), "fig5")
     check("a table without a sub-steps line is whole steps", c and c[0][0] == "whole steps", repr(c))
+
+
+@test
+def test_a_gap_range_figure_finds_the_default_range_table_of_its_sub_step_setting():
+    from lammps_fiber.study import fig6
+    from lammps_fiber.study.base import Options
+    out = os.path.join(TMP, "ranges")
+    cols = ["shape", "mu_s", "eta_sp"]
+    write_csv(os.path.join(out, "fig6_substep2.csv"), cols, [{"shape": "helix", "mu_s": 0.0, "eta_sp": 0.2}], [])
+    write_csv(os.path.join(out, "fig6.csv"), cols, [{"shape": "helix", "mu_s": 0.0, "eta_sp": 0.9}], [])
+    gap = Options(friction="gap", substep=2.0)
+    a = default_range_rows(os.path.join(out, "fig6_friction_gap_substep2.png"), fig6.STUDY, gap)
+    check("the gap figure reads the default range with the same sub-steps, labels as text",
+          a == [{"shape": "helix", "mu_s": 0.0, "eta_sp": 0.2}], repr(a))
+    b = default_range_rows(os.path.join(out, "fig6_substep2.png"), fig6.STUDY, Options(substep=2.0))
+    c = default_range_rows(os.path.join(out, "fig6_friction_gap_drift0.001.png"), fig6.STUDY,
+                           Options(friction="gap", substep=None, drift=1e-3))
+    check("a default-range figure draws no other range; a missing table gives none", b == [] and c == [],
+          repr((b, c)))
+    # both figures draw a gap run beside the default one, taking mu_s 0 from it
+    from lammps_fiber.study import fig4
+    from lammps_fiber.study.base import Table
+    common = {"eta_sp_err": 0.001, "floc": 0.0, "n_c": 0.5, "n_c_loaded": 0.1, "strain": 10.0}
+    for study, key, system, own_mu in ((fig6.STUDY, "shape", "helix", [5.0]),
+                                       (fig4.STUDY, "system", "u0.1", [20.0])):
+        def row(mu, eta):
+            return dict(common, **{key: system, "mu_s": mu, "nl3": 20.0, "eta_sp": eta})
+        ref = [row(0.0, 0.2), row(own_mu[0], 0.3)]
+        write_csv(os.path.join(out, f"{study.name}.csv"), list(ref[0]), ref, [])
+        png = os.path.join(out, f"{study.name}_friction_gap.png")
+        study.plot(Options(friction="gap"), [Table("", [], [row(m, 0.4) for m in own_mu])], {}, png)
+        check(f"{study.name}: the gap figure is drawn with the default range beside it", os.path.getsize(png) > 0)
 
 
 @test

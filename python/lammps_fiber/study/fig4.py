@@ -10,7 +10,7 @@ contacts have friction."""
 import math
 
 from .base import Study, Table
-from .report import finish_figure, setup_matplotlib
+from .report import default_range_rows, finish_figure, setup_matplotlib
 from .rows import columns, combine
 
 # name -> (label, N_seg, theta_eq, S_eff)
@@ -76,7 +76,11 @@ class Fig4(Study):
 
     def plot(self, opts, tables, results, path):
         plt = setup_matplotlib()
-        rows = tables[0].rows
+        own = tables[0].rows
+        # with --friction-range gap: the default range's table beside this one,
+        # drawn dotted; its mu_s = 0 points stand for the missing ones here
+        ref = default_range_rows(path, self, opts)
+        rows = own + [r for r in ref if r["mu_s"] == 0.0 and not self._get(own, r["system"], r["nl3"], 0.0)]
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.4))
         for k, (sysname, (label, *_)) in enumerate(SYSTEMS.items()):
             for mu in MUS:
@@ -88,21 +92,30 @@ class Fig4(Study):
                             yerr=[r["eta_sp_err"] for r in rr], color=f"C{k}", marker="os^v"[k],
                             mfc="none" if mu == 0 else f"C{k}", ls="-" if mu else "--", capsize=3,
                             label=rf"{label}, $\mu_s$ = {mu:g}")
+            rr = sorted((r for r in ref if r["system"] == sysname and r["mu_s"] == 20.0
+                         and self._get(own, sysname, r["nl3"], 20.0)), key=lambda r: r["nl3"])
+            if rr:
+                ax.errorbar([r["nl3"] for r in rr], [r["eta_sp"] for r in rr],
+                            yerr=[r["eta_sp_err"] for r in rr], color=f"C{k}", marker="os^v"[k],
+                            mfc="w", ls=":", capsize=3, alpha=0.7)
+        if ref:
+            ax.plot([], [], "o:", color="0.4", mfc="w", label=r"dotted: $\mu_s$ = 20, default friction range")
         ax.set_xlabel(r"$nL^3$")
         ax.set_ylabel(r"$\eta_{sp}$")
         ax.legend(fontsize=7, frameon=False, ncol=2)
         # ratios against the paper's statements
         cs = sorted({r["nl3"] for r in rows})
         for sysname, k in (("rigid", 0), ("straight", 1), ("u0.1", 2), ("u0.3", 3)):
-            xs, ys = [], []
-            for c in cs:
-                a, b = self._get(rows, sysname, c, 20.0), self._get(rows, sysname, c, 0.0)
-                if a and b and b["eta_sp"] > 0:
-                    xs.append(c)
-                    ys.append(a["eta_sp"] / b["eta_sp"])
-            if xs:
-                bx.plot(xs, ys, marker="os^v"[k], color=f"C{k}",
-                        label=rf"{SYSTEMS[sysname][0]}: $\mu_s$ 20 / $\mu_s$ 0")
+            for table, style, what in ((rows, "-", False), (ref, ":", True)):
+                xs, ys = [], []
+                for c in cs:
+                    a, b = self._get(table, sysname, c, 20.0), self._get(rows, sysname, c, 0.0)
+                    if a and b and b["eta_sp"] > 0 and self._get(own, sysname, c, 20.0):
+                        xs.append(c)
+                        ys.append(a["eta_sp"] / b["eta_sp"])
+                if xs:
+                    bx.plot(xs, ys, marker="os^v"[k], color=f"C{k}", ls=style, mfc="w" if what else f"C{k}",
+                            label=None if what else rf"{SYSTEMS[sysname][0]}: $\mu_s$ 20 / $\mu_s$ 0")
         xs, ys = [], []
         for c in cs:
             a, b = self._get(rows, "u0.1", c, 0.0), self._get(rows, "straight", c, 0.0)
@@ -115,11 +128,13 @@ class Fig4(Study):
         bx.plot([30, 40], [2.0, 2.0], "^", ms=9, color="C2", mec="k",
                 label=r"paper: U 0.1, $\mu_s$ 20 / 0 > 2 for $nL^3 \geq$ 30")
         bx.axhline(1.0, color="C0", lw=0.8, ls=":", label="paper: rigid rods, friction changes nothing")
+        if ref:
+            bx.plot([], [], "o:", color="0.4", mfc="w", label="dotted: default friction range")
         bx.set_xlabel(r"$nL^3$")
         bx.set_ylabel(r"ratio of $\eta_{sp}$")
         bx.legend(fontsize=7, frameon=False)
-        fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff"
-        finish_figure(fig, path, opts, rows, rf"Fig. 4: $r_p$ = 75, $S_{{eff}}$ = 0.05 (flexible), "
+        fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff (dotted: default range)"
+        finish_figure(fig, path, opts, own, rf"Fig. 4: $r_p$ = 75, $S_{{eff}}$ = 0.05 (flexible), "
                       rf"open: $\mu_s$ = 0, filled: $\mu_s$ = 20{fr}")
 
     def checks(self, opts, tables, results):

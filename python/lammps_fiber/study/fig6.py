@@ -5,7 +5,7 @@ U-shaped (theta_eq, phi_eq) = (0.1, 0) and helical (0.8, 0.7) fibers,
 with --friction-range gap (friction out to the gap cutoff)."""
 
 from .base import Study, Table
-from .report import finish_figure, paper_marker, setup_matplotlib
+from .report import default_range_rows, finish_figure, paper_marker, setup_matplotlib
 from .rows import columns, combine
 
 SHAPES = {"u": ("U", 0.1, 0.0), "helix": ("helix", 0.8, 0.7)}
@@ -45,7 +45,12 @@ class Fig6(Study):
 
     def plot(self, opts, tables, results, path):
         plt = setup_matplotlib()
-        rows = tables[0].rows
+        own = tables[0].rows
+        # with --friction-range gap: the default range's table beside this one,
+        # drawn dotted; its mu_s = 0 points stand for the missing ones here
+        ref = default_range_rows(path, self, opts)
+        have = {(r["shape"], r["mu_s"]) for r in own}
+        rows = own + [r for r in ref if r["mu_s"] == 0.0 and (r["shape"], 0.0) not in have]
         fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.5, 4.3))
         for k, (shape, (label, theta, phi)) in enumerate(SHAPES.items()):
             rr = sorted((r for r in rows if r["shape"] == shape), key=lambda r: r["mu_s"])
@@ -53,6 +58,11 @@ class Fig6(Study):
                 continue
             mu = [r["mu_s"] for r in rr]
             lab = rf"{label} ($\theta_{{eq}}$ {theta:g}, $\phi_{{eq}}$ {phi:g})"
+            dr = sorted((r for r in ref if r["shape"] == shape), key=lambda r: r["mu_s"])
+            if dr:
+                ax.errorbar([r["mu_s"] for r in dr], [r["eta_sp"] for r in dr],
+                            yerr=[r["eta_sp_err"] for r in dr], marker="os"[k], color=f"C{k}", mfc="w",
+                            ls=":", capsize=3, alpha=0.7)
             ax.errorbar(mu, [r["eta_sp"] for r in rr], yerr=[r["eta_sp_err"] for r in rr],
                         marker="os"[k], color=f"C{k}", capsize=3, label=lab)
             for r in rr:
@@ -62,6 +72,8 @@ class Fig6(Study):
             bx.plot(mu, [r["n_c_loaded"] for r in rr], marker="os"[k], color=f"C{k}", ls="--",
                     mfc="none", label=lab + ", friction rows")
         ax.plot([], [], "s", ms=10, mfc="none", mec="C3", label=r"floc: $g(0.01L) \geq 3$")
+        if ref:
+            ax.plot([], [], "o:", color="0.4", mfc="w", label="dotted: default friction range")
         ax.axvline(PAPER_FLOC_MU, color="0.6", ls=":", lw=1, label=r"paper: helices floc for $\mu_s \geq 5$")
         paper_marker(bx, [5.0, 5.0], [0.08, 2.3], label=r"paper: $\langle n_c\rangle_{ss}$ at $\mu_s$ = 5")
         for x in (ax, bx):
@@ -70,8 +82,8 @@ class Fig6(Study):
             x.legend(fontsize=7, frameon=False)
         ax.set_ylabel(r"$\eta_{sp}$")
         bx.set_ylabel(r"$\langle n_c\rangle$")
-        fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff"
-        finish_figure(fig, path, opts, rows,
+        fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff (dotted: default range)"
+        finish_figure(fig, path, opts, own,
                       rf"Fig. 6: $N_{{seg}}$ = 5, $r_p$ = 75, $nL^3$ = 20, $S_{{eff}}$ = 0.05{fr}")
 
     def checks(self, opts, tables, results):

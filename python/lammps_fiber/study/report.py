@@ -13,8 +13,8 @@ import numpy as np
 
 from .. import __version__, _repo_root, analysis
 
-__all__ = ["fiber_version", "write_csv", "read_csv", "sub_step_variants", "combine_seeds", "paper_marker",
-           "setup_matplotlib", "finish_figure", "fmt"]
+__all__ = ["fiber_version", "write_csv", "read_csv", "sub_step_variants", "default_range_rows",
+           "combine_seeds", "paper_marker", "setup_matplotlib", "finish_figure", "fmt"]
 
 
 def fiber_version():
@@ -87,6 +87,24 @@ def sub_step_variants(png_path, name):
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
         found.append((label, [{k: _number_or_text(v) for k, v in r.items()} for r in rows]))
     return found
+
+
+def default_range_rows(png_path, study, opts):
+    """For a figure of a run with friction out to the gap cutoff: the rows of
+    the same study with the default friction range and the same sub-step
+    options, from its table beside png_path (OUT/TAG.csv), as dicts of
+    floats; [] for a default-range run or where that table is missing. A
+    figure shows the sensitivity to the range with both, and takes the
+    mu_s = 0 points (the same run with either range: no friction rows) from
+    it."""
+    import dataclasses
+    if opts.friction == "loaded":
+        return []
+    path = os.path.join(os.path.dirname(os.path.abspath(png_path)),
+                        study.tag(dataclasses.replace(opts, friction="loaded")) + ".csv")
+    if not os.path.exists(path):
+        return []
+    return [{k: _number_or_text(v) for k, v in r.items()} for r in read_csv(path)[1]]
 
 
 def _number_or_text(v):
