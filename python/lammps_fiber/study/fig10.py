@@ -55,19 +55,22 @@ class Fig10(Study):
             rr = gs[0][0]
             ideal = np.sum([g[3] for g in gs], axis=0)
             g = np.sum([g[1] * g[3] for g in gs], axis=0) / ideal
+            # standard errors pooled like the counts; reported at 95 % (1.96x), as g_001L_err
             err = np.sqrt(np.sum([(g_[2] * g_[3]) ** 2 for g_ in gs], axis=0)) / ideal
             for x, y, e, n in zip(rr, g, err, ideal):
-                curves.append({"mu_s": r["mu_s"], "r_over_L": x, "g": y, "g_err": e,
+                curves.append({"mu_s": r["mu_s"], "r_over_L": x, "g": y, "g_err": 1.96 * e,
                                "ideal_pairs": n})
             near = rr < NEAR
             r["g_near"] = float(np.sum(g[near] * ideal[near]) / np.sum(ideal[near]))
-            r["g_near_err"] = float(np.sqrt(np.sum((err[near] * ideal[near]) ** 2)) / np.sum(ideal[near]))
+            r["g_near_err"] = 1.96 * float(np.sqrt(np.sum((err[near] * ideal[near]) ** 2)) / np.sum(ideal[near]))
         cols = (["mu_s", "g_001L", "g_001L_err", "floc", "g_near", "g_near_err", "eta_sp"]
                 + [c for c in COMMON_COLUMNS if c not in ("g_001L", "g_001L_err", "floc")])
-        head = [f"g_near: g over r < {NEAR:g} L (bins of {GR_BIN:g} L pooled by their ideal-gas pairs)"]
+        head = [f"g_near: g over r < {NEAR:g} L (bins of {GR_BIN:g} L pooled by their ideal-gas pairs); "
+                "g_near_err at 95 % (1.96 x the standard error of the blocks of the window's frames)"]
         return [Table("", cols, rows, head),
                 Table("gr", ["mu_s", "r_over_L", "g", "g_err", "ideal_pairs"], curves,
-                      [f"g(r) of the fiber centres over the averaging window, bins of {GR_BIN:g} L; "
+                      [f"g(r) of the fiber centres over the averaging window, bins of {GR_BIN:g} L; g_err at "
+                       "95 % (1.96 x the standard error of the blocks of the window's frames); "
                        "ideal_pairs: pairs a homogeneous suspension puts in the bin over the window"])]
 
     def plot(self, opts, tables, results, path):
