@@ -192,6 +192,23 @@ def test_a_gap_range_figure_finds_the_default_range_table_of_its_sub_step_settin
 
 
 @test
+def test_nice_workers_run_at_that_niceness_in_their_own_session():
+    import subprocess
+    from lammps_fiber.study.driver import lowered_priority
+    probe = ("import os; g = open('/proc/self/autogroup').read().split() if os.path.exists('/proc/self/autogroup') "
+             "else ['', 'nice', 'none']; print(os.nice(0), os.getsid(0) == os.getpid(), g[-1])")
+    r = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, start_new_session=True,
+                       preexec_fn=lowered_priority(7))
+    nice, own_session, group = r.stdout.split()
+    check("a worker runs at the niceness asked for, in a session of its own",
+          int(nice) == max(7, os.nice(0)) and own_session == "True", r.stdout + r.stderr)
+    check("its autogroup (where the kernel has one) gets that niceness too", group in ("7", "none"), r.stdout)
+    bad = study(["fig5", "--nice", "0"])
+    check("--nice outside 1-19 is refused (exit 2)", bad.returncode == 2 and "--nice" in bad.stderr,
+          bad.stderr[-300:])
+
+
+@test
 def test_fig9_fits_scale_with_their_misfit_and_report_the_common_range():
     # exact lines sigma = a(Phi) + 0.05 / S_eff with a = 100 Phi^3: intercepts
     # and beta come back exactly; Phi 0.005 lacks 1/S_eff 400, so the common

@@ -36,6 +36,9 @@ def _parser():
                     help="reduced strain, reduced set of points, one seed: the test-suite mode, "
                          "with checks of the trends a short run can show")
     ap.add_argument("--jobs", type=int, default=1, help="points run at once (default 1)")
+    ap.add_argument("--nice", type=int, metavar="N",
+                    help="run the points at niceness N (1-19), so that a long study yields the CPU to "
+                         "other work (default: unchanged)")
     ap.add_argument("--out", help="output directory (default <repo>/studies/results, "
                                   "--quick: <repo>/studies/results/quick)")
     ap.add_argument("--resume", action="store_true",
@@ -80,6 +83,8 @@ def main(argv=None):
     a = ap.parse_args(argv)
     if a.jobs < 1:
         ap.error(f"--jobs = {a.jobs} must be >= 1")
+    if a.nice is not None and not 1 <= a.nice <= 19:
+        ap.error(f"--nice = {a.nice} must be in 1-19 (a study can only lower its priority)")
     for k in ("strain", "dt", "checkpoint"):
         v = getattr(a, k)
         if v is not None and not v > 0:
@@ -103,7 +108,7 @@ def main(argv=None):
         ap.error(f"--drift {a.drift:g}: give a bound > 0, together with --substep (it takes steps again in sub-steps)")
     opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
                    drift=a.drift,
-                   jobs=a.jobs, out=a.out, resume=a.resume, overwrite=a.overwrite,
+                   jobs=a.jobs, nice=a.nice, out=a.out, resume=a.resume, overwrite=a.overwrite,
                    exe=os.path.abspath(exe) if exe else None, only=a.only,
                    window_from=a.window_from, checkpoint=a.checkpoint, plot=not a.no_plot,
                    argv=argv)

@@ -32,6 +32,7 @@ class Options:
     substep: float = None         # fix fiber/inertialess substep; None: whole steps
     drift: float = None           # fix fiber/inertialess drift (with substep); None: no bound
     jobs: int = 1
+    nice: int = None              # niceness of the workers (and their autogroups); None: unchanged
     out: str = None
     resume: bool = False
     overwrite: bool = False

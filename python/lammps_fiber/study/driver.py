@@ -182,6 +182,23 @@ def _worker_env():
     return env
 
 
+def lowered_priority(nice):
+    """A preexec_fn for the workers: run the worker and all it starts at
+    niceness `nice` (or the driver's, if that is higher). Each worker runs in a session of its own (so
+    that an interrupt ends its whole process group), and with Linux's
+    autogroup scheduling the CPU is shared between sessions first, so the
+    nice value of a process alone does not yield to other sessions: the
+    worker's autogroup gets the same niceness (where the kernel has one)."""
+    def lower():
+        os.nice(max(0, nice - os.nice(0)))
+        try:
+            with open("/proc/self/autogroup", "w") as fh:
+                fh.write(str(min(19, nice)))
+        except OSError:
+            pass                  # no autogroup scheduling: the process's nice value is enough
+    return lower
+
+
 def _run_points(points, base, opts, progress, tag):
     """Run every unfinished point, at most opts.jobs at once. Returns the
     names of the points that failed (with the reason)."""
@@ -204,7 +221,8 @@ def _run_points(points, base, opts, progress, tag):
                 out = open(os.path.join(d, "worker.log"), "a")
                 proc = subprocess.Popen([sys.executable, "-m", "lammps_fiber.study.point", d],
                                         stdout=out, stderr=subprocess.STDOUT, env=env,
-                                        start_new_session=True)
+                                        start_new_session=True,
+                                        preexec_fn=lowered_priority(opts.nice) if opts.nice else None)
                 running[p.name] = (proc, p, time.time(), _progress_step(d), out)
             time.sleep(0.5)
             for name in list(running):
