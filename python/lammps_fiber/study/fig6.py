@@ -81,6 +81,7 @@ class Fig6(Study):
             x.set_xlabel(r"$\mu_s$ ($\mu_k$ = 0)")
             x.legend(fontsize=7, frameon=False)
         ax.set_ylabel(r"$\eta_{sp}$")
+        ax.set_yscale("log")    # U's rise of tens of per cent beside the helices' flocs (an order of magnitude)
         bx.set_ylabel(r"$\langle n_c\rangle$")
         fr = "" if opts.friction == "loaded" else "; friction out to the gap cutoff (dotted: default range)"
         finish_figure(fig, path, opts, own,
