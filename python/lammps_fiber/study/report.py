@@ -85,7 +85,7 @@ def sub_step_variants(png_path, name):
         # tables written before --substep existed have no such line: whole steps
         line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: none")
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
-        found.append((label, [{k: _number_or_text(v) for k, v in r.items()} for r in rows]))
+        found.append((label, _numbers(rows)))
     return found
 
 
@@ -104,7 +104,12 @@ def default_range_rows(png_path, study, opts):
                         study.tag(dataclasses.replace(opts, friction="loaded")) + ".csv")
     if not os.path.exists(path):
         return []
-    return [{k: _number_or_text(v) for k, v in r.items()} for r in read_csv(path)[1]]
+    return _numbers(read_csv(path)[1])
+
+
+def _numbers(rows):
+    """Rows read from a CSV as dicts of floats; label columns stay text."""
+    return [{k: _number_or_text(v) for k, v in r.items()} for r in rows]
 
 
 def _number_or_text(v):
