@@ -13,12 +13,18 @@
 //      nL^3 20, mu_s 20) at strain 1500, one cluster of ~780 of its 800
 //      segments with ~500 sticking contacts (bench/data, written from the
 //      study's restart), substep 2: the cost per step there;
+//   1d. the same dense floc solved with kept factors (fix fiber/inertialess
+//      reuse_factor): per tolerance, the cost per step, the factorisations
+//      and conjugate-gradient iterations, and eta_sp and the sticking
+//      contacts against the direct solve over the same steps, beside the
+//      direct solve from positions moved by 1e-14 (what round-off does to
+//      this chaotic floc over those steps);
 //   2. with more than one rank (mpirun -np N): the floc after strain 10 and
 //      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
 //      on rank 0 alone and on all N ranks, in this run: the speed-up of the
 //      step and of its parts.
 // Needs the Python builder (python3 -m lammps_fiber.build).
-// Usage: [mpirun -np N] bench_floc [quick]
+// Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone)]
 #include "bench_common.h"
 #include "fix.h"
 #include "fix_fiber_inertialess.h"
@@ -26,9 +32,12 @@
 #include "timer.h"
 #include "update.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -123,6 +132,79 @@ void print(const Block &b)
               b.clusters, 1e3 * b.cluster, 1e3 * b.step);
 }
 
+// part 1d: one variant of the dense floc, 'steps' steps in chunks of 10:
+// eta_sp and the sticking contacts after each chunk, the means of the step's
+// last solve's factorisations and iterations, the wall time
+struct ReuseRun {
+  std::vector<double> eta, sticking;
+  double seconds = 0, factorisations = 0, iterations = 0;
+};
+
+ReuseRun reuse_run(const std::string &reuse, bool moved, int steps, MPI_Comm comm)
+{
+  Instance L(comm);
+  L.cmds(scene(std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data", " substep 2 reuse_factor " + reuse));
+  if (moved) L.cmd("displace_atoms all move 1e-14 0 0 units box");
+  L.cmd("compute s all stress/slenderbody");
+  L.cmd("variable eta equal c_s[7]");
+  L.cmd("variable stick equal f_move[5]");
+  L.cmd("fix solves all ave/time 1 10 10 f_move[19] f_move[20]");
+  L.cmd("fix snap all ave/time 10 1 10 v_eta v_stick");
+  Fix *solves = L.lmp->modify->fix[L.lmp->modify->find_fix("solves")];
+  Fix *snap = L.lmp->modify->fix[L.lmp->modify->find_fix("snap")];
+  ReuseRun r;
+  const double t0 = now();
+  // one run in pieces: start/stop keep fix deform's tilt continuous (without
+  // them each run restarts the tilt from the first run's start)
+  const std::string piece = "run 10 start 0 stop " + std::to_string(steps);
+  for (int s = 0; s < steps; s += 10) {
+    L.cmd(piece + (s == 0 ? " post no" : " pre no post no"));
+    r.eta.push_back(snap->compute_vector(0));
+    r.sticking.push_back(snap->compute_vector(1));
+    r.factorisations += solves->compute_vector(0) / (steps / 10);
+    r.iterations += solves->compute_vector(1) / (steps / 10);
+  }
+  r.seconds = now() - t0;
+  return r;
+}
+
+void reuse_table(int steps, int repeats, MPI_Comm comm)
+{
+  struct Variant {
+    const char *name, *reuse;
+    bool moved;
+  };
+  const Variant variants[] = {{"no (direct)", "no", false}, {"no, positions moved by 1e-14", "no", true},
+                              {"1e-8", "1e-8", false},       {"1e-10", "1e-10", false},
+                              {"1e-12 (default)", "1e-12", false}, {"1e-14", "1e-14", false}};
+  const int nv = sizeof(variants) / sizeof(variants[0]);
+  std::vector<ReuseRun> best(nv);
+  for (int rep = 0; rep < repeats; rep++)    // interleaved, the fastest of each kept
+    for (int v = 0; v < nv; v++) {
+      ReuseRun r = reuse_run(variants[v].reuse, variants[v].moved, steps, comm);
+      if (rep == 0 || r.seconds < best[v].seconds) best[v] = r;
+    }
+  std::printf("# 1d. the dense floc of 1c solved on kept factors: %d steps, substep 2, fastest of %d interleaved runs; "
+              "errors against the direct solve over the same steps (eta_sp and sticking contacts every 10 steps)\n"
+              "| reuse_factor | step ms | factorisations per solve | CG iterations per solve | eta_sp at the end | "
+              "rel. error of eta_sp at the end | largest rel. error of eta_sp | largest error of the sticking count |\n"
+              "|---|---|---|---|---|---|---|---|\n", steps, repeats);
+  const ReuseRun &ref = best[0];
+  for (int v = 0; v < nv; v++) {
+    const ReuseRun &r = best[v];
+    double end = 0, worst = 0, stick = 0;
+    for (size_t k = 0; k < r.eta.size(); k++) {
+      const double e = std::fabs(r.eta[k] - ref.eta[k]) / std::fabs(ref.eta[k]);
+      worst = std::max(worst, e);
+      end = e;
+      stick = std::max(stick, std::fabs(r.sticking[k] - ref.sticking[k]));
+    }
+    std::printf("| %s | %.2f | %.3f | %.2f | %.10g | %.1e | %.1e | %.0f |\n", variants[v].name, 1e3 * r.seconds / steps,
+                r.factorisations, r.iterations, r.eta.back(), end, worst, stick);
+  }
+  std::printf("direct over reuse_factor 1e-12: %.2fx per step\n\n", best[0].seconds / best[4].seconds);
+}
+
 // part 2: a scene after 'warm' steps, 'steps' more, on the ranks of comm
 Block ranks_run(const std::string &data, int warm, int steps, int block, MPI_Comm comm)
 {
@@ -156,6 +238,11 @@ int main(int argc, char **argv)
   MPI_Comm_rank(MPI_COMM_WORLD, &me);
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
+  if (argc > 1 && std::strcmp(argv[1], "reuse") == 0) {    // part 1d alone
+    if (me == 0) reuse_table(200, 3, MPI_COMM_SELF);
+    MPI_Finalize();
+    return 0;
+  }
   const int block = quick ? 50 : 250, growth = quick ? 100 : 2500, floc = quick ? 100 : 1000;
   if (me == 0) {
     build("helix", 2, 0.8, 0.7);
@@ -208,6 +295,7 @@ int main(int argc, char **argv)
       print(b);
       std::printf("strain 1500 at this cost: %.1f min\n\n", 1500.0 / DT * b.step / 60.0);
     }
+    reuse_table(quick ? 20 : 200, quick ? 1 : 3, self);
   }
 
   // 2. rank 0 alone against all ranks

@@ -2,6 +2,7 @@
 #include "fiber_cluster.h"
 
 #include "fiber_chain.h"
+#include "fiber_conjugate_gradients.h"
 #include "fiber_hinge.h"
 #include "fiber_segment_velocity.h"
 #include "fiber_sparse_cholesky.h"
@@ -67,6 +68,10 @@ struct ClusterSolver::SchurWork {
   std::vector<char> active;           // by position: an active row
   std::vector<double> Ax;             // S over all rows, inactive ones as identity rows (pattern Pp, Pi)
   SparseCholesky chol;
+  long long key = 0;                  // the cluster (0: none, the factor is not reused)
+  unsigned long long used = 0;        // the call that last used it
+  int cg_last = 0;                    // iterations of the last solve on the kept factor
+  ConjugateGradientWork cg;
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
   std::vector<int> group_start, group_contacts, mark;    // contacts of each fiber (or unjointed body)
@@ -249,12 +254,47 @@ struct ClusterSolver::Chain {
   }
 };
 
-ClusterSolver::ClusterSolver() : schur(new SchurWork) {}
+ClusterSolver::ClusterSolver() : schur(new SchurWork), schurs(1, schur) {}
 
 ClusterSolver::~ClusterSolver()
 {
   for (Chain *c : chains) delete c;
-  delete schur;
+  for (SchurWork *w : schurs) delete w;
+}
+
+void ClusterSolver::forget_factors()
+{
+  for (SchurWork *w : schurs) {
+    w->chol.forget();
+    w->cg_last = 0;
+  }
+}
+
+// the workspace of the cluster named key: its own (a free one, or the one
+// used longest ago, taken over) when its factor may be reused, else the
+// shared one
+void ClusterSolver::select_schur(long long key)
+{
+  calls++;
+  schur = schurs[0];
+  if (key > 0 && reuse_tolerance > 0.0 && static_cast<int>(rows.size()) > schur_dense_max) {
+    SchurWork *pick = nullptr;
+    for (size_t k = 1; k < schurs.size() && !pick; k++)
+      if (schurs[k]->key == key) pick = schurs[k];
+    if (!pick && static_cast<int>(schurs.size()) <= KEPT_CLUSTERS) pick = schurs.emplace_back(new SchurWork);
+    if (!pick) {
+      pick = schurs[1];
+      for (size_t k = 2; k < schurs.size(); k++)
+        if (schurs[k]->used < pick->used) pick = schurs[k];
+    }
+    if (pick->key != key) {
+      pick->key = key;
+      pick->chol.forget();
+      pick->cg_last = 0;
+    }
+    schur = pick;
+  }
+  schur->used = calls;
 }
 
 /* ----------------------------------------------------------------------
@@ -687,7 +727,10 @@ bool ClusterSolver::solve_active(int na)
       SW.Ax[d] += reg_active[k];
     }
   }
+  if (solve_on_kept_factor(n)) return true;
   if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
+  factorisations++;
+  SW.cg_last = 0;
   x = b;
   SW.chol.solve(x.data());
   for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
@@ -696,6 +739,37 @@ bool ClusterSolver::solve_active(int na)
     SW.chol.solve(res.data());
     x += res;
   }
+  return true;
+}
+
+/* the sparse pass on the factor kept from an earlier pass of this cluster
+   (the same pattern of S): conjugate gradients on the active rows, S_AA
+   itself (no regularisation), preconditioned by that factor restricted to
+   them; its iterations limited to what a factorisation costs, and not
+   tried when the last solve on this factor took more than half of that
+   (the factor has aged: factorise again); false: factorise */
+
+bool ClusterSolver::solve_on_kept_factor(int n)
+{
+  auto &SW = *schur;
+  if (reuse_tolerance <= 0.0 || SW.key <= 0 || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return false;
+  const double iteration = 2.0 * SW.chol.factor_nonzeros() + 2.0 * SW.Pp[n] + 10.0 * n;
+  const int limit = static_cast<int>(SW.chol.factor_multiply_adds() / (reuse_break_even * iteration));
+  if (limit < 1 || 2 * SW.cg_last > limit) return false;
+  const auto times = [&](const double *u, double *out) {
+    SW.active_times(u, out);    // S with the inactive rows as identity rows, plus the regularisation
+    for (int k = 0; k < n; k++) out[k] -= reg_active[k] * u[k];
+  };
+  const auto precondition = [&](double *u) {
+    SW.chol.solve(u);
+    for (int k = 0; k < n; k++)
+      if (!SW.active[k]) u[k] = 0.0;
+  };
+  const int it = conjugate_gradients(n, times, precondition, b_active.data(), lambda_active.data(), reuse_tolerance,
+                                     limit, SW.cg);
+  if (it < 0) return false;
+  cg_iterations += it;
+  SW.cg_last = it;
   return true;
 }
 
@@ -833,6 +907,8 @@ double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
 void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
 {
   if (out.ok) out.residual = residual(contacts);
+  out.factorisations = factorisations;
+  out.cg_iterations = cg_iterations;
   const int nb = static_cast<int>(body.size()), nc = static_cast<int>(contacts.size());
   out.Fc.resize(nb);
   out.Tc.resize(nb);
@@ -856,13 +932,15 @@ void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterR
 
 void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
                           const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
-                          ClusterResult &out, const ContactState *start)
+                          ClusterResult &out, const ContactState *start, long long key)
 {
   const int nc = static_cast<int>(contacts.size());
   out.contacts.assign(nc, {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
   out.ok = true;
   out.residual = 0.0;
   out.iterations = 0;
+  out.factorisations = out.cg_iterations = 0;
+  factorisations = cg_iterations = 0;
   if (!set_bodies(flow, bodies, joints) || !factor_chains(bodies, joints)) {
     out.ok = false;
     return;
@@ -884,6 +962,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     }
   }
   set_rows(contacts);
+  select_schur(key);
   set_couplings(contacts);
   build_schur(contacts);
   known_changed = true;

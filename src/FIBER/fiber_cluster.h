@@ -82,7 +82,9 @@ struct ContactState {
 struct ClusterResult {
   std::vector<Eigen::Vector3d> Fc, Tc;    // constraint forces/torques on the bodies (hinges included)
   std::vector<ContactState> contacts;
-  int iterations = 0;                     // active-set passes (factorisations)
+  int iterations = 0;                     // active-set passes
+  int factorisations = 0;                 // sparse factorisations of S (large clusters)
+  int cg_iterations = 0;                  // conjugate-gradient iterations on a kept factor (reuse_tolerance)
   double residual = 0.0;                  // largest violation of the solved rows
   bool ok = true;                         // false: W was not positive definite (or joints not chains)
 };
@@ -109,18 +111,36 @@ struct ClusterResult {
 // steps of iterative refinement: sticking contacts in excess of the degrees
 // of freedom (several contacts between two stiff fibers) share the force
 // instead of making S singular.
+// With reuse_tolerance > 0, a pass of a large cluster whose S has the
+// pattern of the last factorisation of the same cluster (key: the same
+// contacts in the same order) is solved by conjugate gradients on the
+// active rows, preconditioned by that factor (fiber_conjugate_gradients.h),
+// to a relative residual of reuse_tolerance, while the iterations cost less
+// than a new factorisation; else it factorises again.
 class ClusterSolver {
  public:
   // start: the active set to begin with (default: every friction contact
   // sticking, every implicit normal pressed); contacts sliding there slide
   // with the kinetic force along their f (ContactState of a solve of the
   // same contacts, e.g. the heun predictor after the step's first solve)
+  // key: names the cluster (> 0; the same cluster, the same key, on any
+  // number of ranks): its last factorisation is kept for reuse_tolerance;
+  // 0: no history
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
-             ClusterResult &out, const ContactState *start = nullptr);
+             ClusterResult &out, const ContactState *start = nullptr, long long key = 0);
+  void forget_factors();    // no kept factorisation is reused after this
   static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
+  double reuse_tolerance = 0.0;    // relative residual of the solves on a kept factor; 0: factorise every pass
+  // a factorisation's multiply-adds over those of one iteration at which
+  // the two cost the same (the panels' dense kernels run this much faster
+  // than the scattered solves and products of an iteration; measured on the
+  // dense floc of bench_floc, bench/README.md)
+  static constexpr double REUSE_BREAK_EVEN = 4.5;
+  double reuse_break_even = REUSE_BREAK_EVEN;
+  static constexpr int KEPT_CLUSTERS = 4;    // large clusters whose factorisations are kept
 
   ClusterSolver();
   ~ClusterSolver();
@@ -163,8 +183,13 @@ class ClusterSolver {
   void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;
   void known_forces(const std::vector<ClusterContact> &contacts);
   bool solve_active(int na);
+  bool solve_on_kept_factor(int n);
+  void select_schur(long long key);
 
-  SchurWork *schur;
+  SchurWork *schur;                   // that of this call: one of schurs
+  std::vector<SchurWork *> schurs;    // [0]: no key; then one per kept cluster
+  unsigned long long calls = 0;
+  int factorisations = 0, cg_iterations = 0;    // of this call
   std::vector<Chain *> chains;
   int nchains = 0;
   std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;

@@ -164,6 +164,11 @@ void SparseCholesky::analyze(int size, const int *Ap, const int *Ai)
   tree(Ap, Ai);
   find_supernodes();
   place_entries(Ap, Ai);
+  factor_madds = 0.0;    // column j of a panel of w columns and nrow rows: (nrow - j)^2 / 2
+  for (int s = 0; s < ns; s++) {
+    const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    for (int j = 0; j < w; j++) factor_madds += 0.5 * static_cast<double>(nrow - j) * (nrow - j);
+  }
   kept_p.assign(Ap, Ap + n + 1);
   kept_i.assign(Ai, Ai + Ap[n]);
 }
@@ -243,8 +248,15 @@ bool SparseCholesky::factor_panel(int s)
   return true;
 }
 
+bool SparseCholesky::factor_of(int size, const int *Ap, const int *Ai) const
+{
+  return factored && size == n && kept_p.size() == static_cast<size_t>(size) + 1 &&
+      std::equal(Ap, Ap + size + 1, kept_p.begin()) && std::equal(Ai, Ai + Ap[size], kept_i.begin(), kept_i.end());
+}
+
 bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double *Ax)
 {
+  factored = false;
   analyze(size, Ap, Ai);
   Lx.assign(static_cast<size_t>(Lp[ns]), 0.0);
   for (int p = 0; p < Ap[n]; p++) Lx[dest[p]] = Ax[p];
@@ -265,6 +277,7 @@ bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double
       link(s, col_super[Ri[Rp[s] + w]]);
     }
   }
+  factored = true;
   return true;
 }
 

@@ -28,12 +28,18 @@ class SparseCholesky {
   // x <- A^-1 x
   void solve(double *x) const;
   int size() const { return n; }
+  // the last factor() succeeded, for this pattern: its factor stands
+  bool factor_of(int n, const int *Ap, const int *Ai) const;
+  void forget() { factored = false; }
+  double factor_multiply_adds() const { return factor_madds; }    // of one factor() of this pattern
   int supernodes() const { return ns; }
   long factor_nonzeros() const;    // entries of L in the panels (lower triangles of the diagonal blocks)
 
  private:
   using AlignedVector = std::vector<double, Eigen::aligned_allocator<double>>;
   int n = 0, ns = 0;
+  bool factored = false;
+  double factor_madds = 0.0;
   // pattern
   std::vector<int> parent, count, flag, child_count;
   std::vector<int> super, col_super;    // first column of each supernode (ns + 1); supernode of a column

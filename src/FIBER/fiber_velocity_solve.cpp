@@ -249,7 +249,18 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
       cstart[k] = kept ? *kept : ContactState{true, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false};
     }
   }
-  cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult, warm ? cstart.data() : nullptr);
+  // the cluster's name, the same on any number of ranks: its smallest
+  // segment tag (0 if a contact has no identity: no kept factor)
+  long long key = 0;
+  for (const ClusterContact &C : ccontacts) {
+    if (C.tag_a <= 0 || C.tag_b <= 0) {
+      key = 0;
+      break;
+    }
+    const long long t = std::min(C.tag_a, C.tag_b);
+    key = key == 0 ? t : std::min(key, t);
+  }
+  cluster_solver.solve(flow, cbodies, cjoints, ccontacts, cresult, warm ? cstart.data() : nullptr, key);
   if (!cresult.ok) return false;
   for (size_t k = 0; k < cbody_of.size(); k++) {
     Fc[cbody_of[k]] = cresult.Fc[k];
@@ -265,6 +276,8 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     st.gap_efolds = std::max(st.gap_efolds, C.decay * std::fabs(s.hdot) * dt);
   }
   st.passes = std::max(st.passes, cresult.iterations);
+  st.factorisations += cresult.factorisations;
+  st.cg_iterations += cresult.cg_iterations;
   st.cluster_residual = std::max(st.cluster_residual, cresult.residual);
   st.joint_residual = std::max(st.joint_residual, cresult.residual);
   st.largest_cluster = std::max(st.largest_cluster, static_cast<int>(cbodies.size()));

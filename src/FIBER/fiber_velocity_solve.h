@@ -37,6 +37,9 @@ struct SolveStats {
   // |dh/dt| dt over the contacts (the accuracy control of 7.1) and largest
   // a |dh/dt| dt, the e-folds of a contact's normal force per step
   int sticking = 0, sliding = 0, passes = 0, clusters = 0, largest_cluster = 0, implicit_normals = 0;
+  // sparse factorisations of large clusters and conjugate-gradient
+  // iterations on kept factors (reuse_tolerance), summed over the clusters
+  int factorisations = 0, cg_iterations = 0;
   double cluster_residual = 0.0, gap_change = 0.0, gap_efolds = 0.0;
   double chain_seconds = 0.0, cluster_seconds = 0.0;    // wall time of the two kinds of solves
   bool ok = true;          // false: a system was not positive definite
@@ -72,6 +75,12 @@ class VelocitySolve {
 
   // ---- the solve
   bool solve(const AmbientFlow &flow, Stage stage);
+  // large clusters solve on the factor of their last factorisation to this
+  // relative residual (ClusterSolver::reuse_tolerance; 0: never)
+  void set_reuse_tolerance(double tol) { cluster_solver.reuse_tolerance = tol; }
+  // no factor kept before is reused: called when the atoms may have moved to
+  // other ranks (a cluster keeps its factor on the rank that solves it)
+  void forget_factors() { cluster_solver.forget_factors(); }
 
   // ---- results
   const Eigen::Vector3d &force(int i) const { return Fc[i]; }

@@ -41,13 +41,15 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
     max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
+    reuse_tolerance(DEFAULT_REUSE_TOLERANCE), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0)
 {
   double eta0 = -1.0;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
-                            "[predictor refine|solve] [substep no|<e-folds>] [drift no|<bound>]";
+                            "[predictor refine|solve] [substep no|<e-folds>] [drift no|<bound>] "
+                            "[reuse_factor no|<tolerance>]";
   int iarg = 3;
   while (iarg < narg) {
     const std::string key = arg[iarg];
@@ -93,6 +95,16 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
                                         "the largest joint gap a heun step may leave, relative to the "
                                         "segment half-length, > 0, e.g. 5e-4", val));
       }
+    } else if (key == "reuse_factor") {
+      if (strcmp(val, "no") == 0) reuse_tolerance = 0.0;
+      else {
+        reuse_tolerance = utils::numeric(FLERR, val, false, lmp);
+        if (!(reuse_tolerance > 0.0 && reuse_tolerance < 1.0))
+          error->all(FLERR, fmt::format("Fix fiber/inertialess reuse_factor {} is not allowed; give no (factorise "
+                                        "every solve of a large friction cluster) or the relative residual to which "
+                                        "a solve on the kept factor is iterated, 0 < tol < 1 (default {})",
+                                        val, DEFAULT_REUSE_TOLERANCE));
+      }
     } else if (key == "reneighbor") {
       if (strcmp(val, "flow") == 0) neigh_flow = true;
       else if (strcmp(val, "lammps") == 0) neigh_flow = false;
@@ -119,6 +131,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "Fix fiber/inertialess drift takes a step again in sub-steps and needs the keyword substep "
                       "(e.g. substep 2 drift 5e-4)");
   solve.mobility.eta0 = eta0;
+  solve.set_reuse_tolerance(reuse_tolerance);
   exchange = new FiberSolveExchange(lmp, this);
   force_reneighbor = 1;    // the flow-frame check (reneighbor flow)
   next_reneighbor = -1;
@@ -302,6 +315,13 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
 {
   const AmbientFlow flow = current_flow();
   solve.dt = dtv;
+  // atoms change ranks only when the lists are rebuilt: then every rank
+  // drops its kept cluster factors, so that which factor a cluster reuses
+  // does not depend on the number of ranks
+  if (neighbor->ago == 0 && update->ntimestep != forgot_step) {
+    solve.forget_factors();
+    forgot_step = update->ntimestep;
+  }
   exchange->run(solve, flow, stage, project);
   double **res = exchange->result;
   double **x = atom->x, **v = atom->v, **f = atom->f;
@@ -671,11 +691,12 @@ double FixFiberInertialess::compute_vector(int n)
   if (max_stamp != update->ntimestep) {
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
     const FiberNumerics::SolveStats &st = solve.stats();
-    const double sums[4] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
-                            static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals)};
+    const double sums[6] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
+                            static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals),
+                            static_cast<double>(st.factorisations), static_cast<double>(st.cg_iterations)};
     const double maxs[5] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
                             st.gap_change, st.gap_efolds};
-    MPI_Allreduce(sums, contact_sum, 4, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(sums, contact_sum, 6, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(maxs, contact_max, 5, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
@@ -697,7 +718,9 @@ double FixFiberInertialess::compute_vector(int n)
     case SUBSTEPPED: return static_cast<double>(substepped);
     case SUBSTEP_STALE: return static_cast<double>(substep_stale);
     case SUBSTEP_LATE: return static_cast<double>(substep_late);
-    default: return static_cast<double>(substep_drift);
+    case SUBSTEP_DRIFT: return static_cast<double>(substep_drift);
+    case FACTORISATIONS: return contact_sum[4];
+    default: return contact_sum[5];
   }
 }
 

@@ -48,8 +48,12 @@ class FixFiberInertialess : public Fix {
     SUBSTEP_STALE,       // ...of them, steps whose sub-steps passed the lists' half-skin bound
     SUBSTEP_LATE,        // ...of them, steps taken again in sub-steps after heun's predictor
     SUBSTEP_DRIFT,       // steps with a (sub-)step taken again for its joints' drift (keyword drift)
-    NOUTPUT = SUBSTEP_DRIFT
+    FACTORISATIONS,      // sparse factorisations of large clusters in the last solve
+    CG_ITERATIONS,       // conjugate-gradient iterations on kept factors in it (keyword reuse_factor)
+    NOUTPUT = CG_ITERATIONS
   };
+
+  static constexpr double DEFAULT_REUSE_TOLERANCE = 1e-12;    // keyword reuse_factor
 
   FixFiberInertialess(class LAMMPS *, int, char **);
   ~FixFiberInertialess() override;
@@ -112,7 +116,7 @@ class FixFiberInertialess : public Fix {
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals) and
   // maxima (passes, residual, largest cluster, gap change, gap e-folds)
-  double contact_sum[4], contact_max[5];
+  double contact_sum[6], contact_max[5];
   double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;
   bigint max_stamp;
@@ -121,6 +125,8 @@ class FixFiberInertialess : public Fix {
   // last neighbor-list build
   bool neigh_flow, neigh_flow_set;
   bool predictor_refine;    // heun: the predictor reuses the step's first solve
+  double reuse_tolerance;   // large clusters solve on kept factors to this relative residual (0: never)
+  bigint forgot_step;       // the step whose re-neighboring dropped the kept factors
   int saved_build_once;
   double **lamda0;
   int nmax_lamda;

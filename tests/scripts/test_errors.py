@@ -106,6 +106,9 @@ CASES += [
     ("substep with a force fix", None, PAIR + "pair_coeff * * 1 20 5\nfix push all addforce 1 0 0\n"
      "fix move all fiber/inertialess eta0 1 scheme heun substep 2\nrun 0\n", "fix push (addforce) adds forces"),
     ("drift 0", None, "fix move all fiber/inertialess eta0 1 substep 2 drift 0\n", "drift 0 is not allowed"),
+    ("reuse_factor 0", None, "fix move all fiber/inertialess eta0 1 reuse_factor 0\n", "reuse_factor 0 is not allowed"),
+    ("reuse_factor 1", None, "fix move all fiber/inertialess eta0 1 reuse_factor 1\n", "reuse_factor 1 is not allowed"),
+    ("reuse_factor word", None, "fix move all fiber/inertialess eta0 1 reuse_factor yes\n", "Expected floating point"),
     ("drift without substep", None, "fix move all fiber/inertialess eta0 1 drift 5e-4\n",
      "drift takes a step again in sub-steps and needs the keyword substep"),
     ("drift without joints", None, PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme heun "

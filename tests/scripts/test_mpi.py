@@ -131,6 +131,36 @@ FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
     "f_move[10] file stress.txt", "f_move[10] f_move[15] f_move[17] f_move[18] file stress.txt")
 
 
+# a dense floc of the studies (bench/data: Fig. 5 theta_eq 0.6 at strain
+# 1500, one cluster of ~780 of the 800 segments, ~500 sticking contacts):
+# its wide factor is kept and most solves iterate on it (reuse_factor, the
+# default). Each rank drops its kept factors when the lists are rebuilt
+# (atoms may change ranks then) and a cluster's factor is found by its
+# smallest tag, so the same solves reuse the same factors on any number of
+# ranks; the solves' counts go to their own file (f_move[19], f_move[20])
+DENSE_FLOC = """
+units lj
+atom_style fiberseg
+bond_style zero
+read_data {data}
+bond_coeff *
+special_bonds lj 0.0 1.0 1.0
+pair_style fiber/friction normal implicit
+pair_coeff * * scaled 900 20 20
+timestep 0.004
+fix flow all deform 1 xz erate 1.0 remap v flip yes
+fix move all fiber/inertialess eta0 1.0 substep 2
+fix joint all fiber/joint seff 0.05
+compute sig all stress/slenderbody
+compute p all property/atom px py pz
+fix out all ave/time 25 1 25 c_sig[1] c_sig[5] c_sig[7] c_sig[13] f_move[5] f_move[9] f_move[10] file stress.txt format " %.17g"
+fix solves all ave/time 1 100 100 f_move[19] f_move[20] file solves.txt
+dump d all custom 100 traj.dump id x y z c_p[1] c_p[2] c_p[3] omegax omegay omegaz
+dump_modify d sort id format float %.17g
+run 100
+"""
+
+
 def write_fibers(path, nl3=3):
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     env = dict(os.environ, PYTHONPATH=os.path.join(repo, "python"))
@@ -267,6 +297,17 @@ def main():
                       "for their joints' drift, the others whole" % np,
                       "%g sub-stepped steps, %g after the predictor, %g for drift" % (sig[-1][8], sig[-1][9], sig[-1][10]))
             check_joint_gaps(res, base, "floc-substep", np)
+    repo = os.path.join(os.path.dirname(__file__), "..", "..")
+    dense_floc = os.path.abspath(os.path.join(repo, "bench", "data", "floc_theta0.6.data"))
+    out = run_scene(res, base, "dense-floc", DENSE_FLOC.format(data=dense_floc), lambda d: None)
+    compare(res, "dense-floc", out, 20.0)
+    for np in sorted(out):
+        solves = read_stress(os.path.join(base, "dense-floc_np%d" % np, "solves.txt"))
+        # means over the 100 steps of the step's last solve: most solves on
+        # the kept factor (the pattern changes in a few), a few iterations each
+        res.check(len(solves) == 1 and solves[0][1] < 0.5 and solves[0][2] > 1,
+                  "dense-floc on %d ranks: most solves iterate on a kept factor" % np,
+                  "factorisations %g, iterations %g per solve" % tuple(solves[0][1:3]) if solves else "no output")
     res.finish()
 
 

@@ -425,6 +425,77 @@ TEST(Cluster, KeptSparseAssemblyIsTheFreshOne)
   }
 }
 
+TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
+{
+  // a cluster solved again with the same contacts at moved positions: every
+  // pass on the factor of the first solve (conjugate gradients to a relative
+  // residual of 1e-12), the forces those of a new factorisation to that
+  // tolerance times the condition of S (below 1e3 here)
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  ClusterSolver reuse;
+  reuse.schur_dense_max = 0;
+  reuse.reuse_tolerance = 1e-12;
+  reuse.reuse_break_even = 1e-6;    // any number of iterations pays (the default asks for wide panels)
+  for (const double shift : {0.0, 0.002, 0.004}) {
+    const ChainRaft raft(shift);
+    ClusterSolver fresh;
+    fresh.schur_dense_max = 0;
+    ClusterResult rk, rf;
+    reuse.solve(flow, raft.bodies, raft.joints, raft.contacts, rk, nullptr, 7);
+    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    ASSERT_TRUE(rk.ok && rf.ok);
+    EXPECT_GE(rf.factorisations, 1);
+    EXPECT_EQ(rf.cg_iterations, 0);
+    if (shift == 0.0) {
+      EXPECT_EQ(rk.factorisations, rf.factorisations) << "nothing to reuse yet";
+    } else {
+      EXPECT_EQ(rk.factorisations, 0) << shift;
+      EXPECT_GT(rk.cg_iterations, 0) << shift;
+    }
+    EXPECT_EQ(rk.iterations, rf.iterations);
+    for (size_t s = 0; s < raft.bodies.size(); s++) {
+      EXPECT_LT((rk.Fc[s] - rf.Fc[s]).norm(), 1e-9 * (1 + rf.Fc[s].norm())) << shift << " " << s;
+      EXPECT_LT((rk.Tc[s] - rf.Tc[s]).norm(), 1e-9 * (1 + rf.Tc[s].norm())) << shift << " " << s;
+    }
+    for (size_t c = 0; c < raft.contacts.size(); c++) EXPECT_EQ(rk.contacts[c].stick, rf.contacts[c].stick);
+    EXPECT_LT(rk.residual, 1e-9);
+  }
+}
+
+TEST(Cluster, KeptFactorOnlyForItsClusterWhileItPays)
+{
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const ChainRaft a(0.0), b(0.003);
+  ClusterSolver solver;
+  solver.schur_dense_max = 0;
+  solver.reuse_tolerance = 1e-12;
+  solver.reuse_break_even = 1e-6;
+  ClusterResult r;
+  auto reused = [&](const ChainRaft &raft, long long key) {
+    solver.solve(flow, raft.bodies, raft.joints, raft.contacts, r, nullptr, key);
+    EXPECT_TRUE(r.ok);
+    EXPECT_EQ(r.factorisations == 0, r.cg_iterations > 0);
+    return r.factorisations == 0;
+  };
+  EXPECT_FALSE(reused(a, 7));
+  EXPECT_TRUE(reused(b, 7));
+  EXPECT_FALSE(reused(b, 8)) << "another cluster: a factor of its own";
+  EXPECT_TRUE(reused(a, 7)) << "the first cluster kept its factor";
+  EXPECT_FALSE(reused(a, 0)) << "no key, no history";
+  EXPECT_FALSE(reused(b, 0));
+  solver.forget_factors();
+  EXPECT_FALSE(reused(b, 7)) << "forgotten";
+  EXPECT_TRUE(reused(a, 7));
+  solver.reuse_break_even = 1e30;    // a factorisation is cheaper than any iteration
+  EXPECT_FALSE(reused(b, 7));
+  solver.reuse_break_even = 1e-6;
+  solver.reuse_tolerance = 0.0;      // off
+  EXPECT_FALSE(reused(a, 7));
+  EXPECT_FALSE(reused(b, 7));
+}
+
 TEST(Cluster, StartFromAnEarlierActiveSet)
 {
   // heun's predictor starts from the active set of the step's first solve:
