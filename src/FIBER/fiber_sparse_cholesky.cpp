@@ -284,18 +284,30 @@ bool SparseCholesky::factor(int size, const int *Ap, const int *Ai, const double
 void SparseCholesky::solve(double *x) const
 {
   // the rows below each panel gathered into xb first: the same operations
-  // in the same order as on x itself, on contiguous entries
+  // in the same order as on x itself, on contiguous entries. Panels of
+  // WIDE_PANEL columns or more (the last separators of a dense floc, which
+  // hold most of L) by Eigen's triangular solve and matrix-vector products,
+  // the narrow ones by the loops
+  using Panel = Eigen::Map<const Eigen::MatrixXd, Eigen::Aligned16, Eigen::OuterStride<>>;
+  using Vec = Eigen::Map<Eigen::VectorXd>;
   for (int s = 0; s < ns; s++) {    // L y = x
     const int f = super[s], w = super[s + 1] - f, nrow = Rp[s + 1] - Rp[s], nb = nrow - w;
     const double *P = &Lx[Lp[s]];
     const int *R = gather_below(s, x);
     double *xs = x + f;
-    for (int j = 0; j < w; j++) {
-      const double *cj = P + static_cast<long>(j) * nrow;
-      const double xj = xs[j] /= cj[j];
-      for (int a = j + 1; a < w; a++) xs[a] -= cj[a] * xj;
-      const double *bj = cj + w;
-      for (int a = 0; a < nb; a++) xb[a] -= bj[a] * xj;
+    if (w >= WIDE_PANEL) {
+      const Panel L(P, nrow, w, Eigen::OuterStride<>(nrow));
+      Vec v(xs, w), b(xb.data(), nb);
+      L.topRows(w).triangularView<Eigen::Lower>().solveInPlace(v);
+      b.noalias() -= L.bottomRows(nb) * v;
+    } else {
+      for (int j = 0; j < w; j++) {
+        const double *cj = P + static_cast<long>(j) * nrow;
+        const double xj = xs[j] /= cj[j];
+        for (int a = j + 1; a < w; a++) xs[a] -= cj[a] * xj;
+        const double *bj = cj + w;
+        for (int a = 0; a < nb; a++) xb[a] -= bj[a] * xj;
+      }
     }
     for (int a = 0; a < nb; a++) x[R[a]] = xb[a];
   }
@@ -304,13 +316,20 @@ void SparseCholesky::solve(double *x) const
     const double *P = &Lx[Lp[s]];
     const int *R = gather_below(s, x);
     double *xs = x + f;
-    for (int j = w - 1; j >= 0; j--) {
-      const double *cj = P + static_cast<long>(j) * nrow;
-      double v = xs[j];
-      for (int a = j + 1; a < w; a++) v -= cj[a] * xs[a];
-      const double *bj = cj + w;
-      for (int a = 0; a < nb; a++) v -= bj[a] * xb[a];
-      xs[j] = v / cj[j];
+    if (w >= WIDE_PANEL) {
+      const Panel L(P, nrow, w, Eigen::OuterStride<>(nrow));
+      Vec v(xs, w), b(xb.data(), nb);
+      v.noalias() -= L.bottomRows(nb).transpose() * b;
+      L.topRows(w).triangularView<Eigen::Lower>().transpose().solveInPlace(v);
+    } else {
+      for (int j = w - 1; j >= 0; j--) {
+        const double *cj = P + static_cast<long>(j) * nrow;
+        double v = xs[j];
+        for (int a = j + 1; a < w; a++) v -= cj[a] * xs[a];
+        const double *bj = cj + w;
+        for (int a = 0; a < nb; a++) v -= bj[a] * xb[a];
+        xs[j] = v / cj[j];
+      }
     }
   }
 }

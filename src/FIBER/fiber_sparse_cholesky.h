@@ -51,7 +51,8 @@ class SparseCholesky {
   // eight entries, so that Eigen's kernels see the same alignment (and sum
   // in the same order) wherever the heap put the buffers
   AlignedVector Lx, C, Dg;
-  mutable std::vector<double> xb;       // solve(): the rows below a panel
+  mutable AlignedVector xb;             // solve(): the rows below a panel
+  static constexpr int WIDE_PANEL = 16;   // solve(): panels this wide by Eigen's kernels
   std::vector<int> relpos, next_row, link_head, link_next;
   void analyze(int n, const int *Ap, const int *Ai);
   void tree(const int *Ap, const int *Ai);
