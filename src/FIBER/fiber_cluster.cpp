@@ -71,6 +71,8 @@ struct ClusterSolver::SchurWork {
   long long key = 0;                  // the cluster (0: none, the factor is not reused)
   unsigned long long used = 0;        // the call that last used it
   int cg_last = 0;                    // iterations of the last solve on the kept factor
+  std::vector<char> factor_active;    // by position: the rows active in the kept factor
+  int failures = 0, skip = 0;         // failed tries in a row; passes left before the next try
   ConjugateGradientWork cg;
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
@@ -266,18 +268,19 @@ void ClusterSolver::forget_factors()
 {
   for (SchurWork *w : schurs) {
     w->chol.forget();
-    w->cg_last = 0;
+    w->cg_last = w->failures = w->skip = 0;
   }
 }
 
-// the workspace of the cluster named key: its own (a free one, or the one
-// used longest ago, taken over) when its factor may be reused, else the
-// shared one
+// the workspace of a large cluster named key: its own (a free one, or the
+// one used longest ago, taken over), so that its order, assembly positions,
+// factor analysis and factor stay while other large clusters are solved in
+// between (several clusters of a floc, each step); else the shared one
 void ClusterSolver::select_schur(long long key)
 {
   calls++;
   schur = schurs[0];
-  if (key > 0 && reuse_tolerance > 0.0 && static_cast<int>(rows.size()) > schur_dense_max) {
+  if (key > 0 && static_cast<int>(rows.size()) > schur_dense_max) {
     SchurWork *pick = nullptr;
     for (size_t k = 1; k < schurs.size() && !pick; k++)
       if (schurs[k]->key == key) pick = schurs[k];
@@ -290,7 +293,7 @@ void ClusterSolver::select_schur(long long key)
     if (pick->key != key) {
       pick->key = key;
       pick->chol.forget();
-      pick->cg_last = 0;
+      pick->cg_last = pick->failures = pick->skip = 0;
     }
     schur = pick;
   }
@@ -731,6 +734,7 @@ bool ClusterSolver::solve_active(int na)
   if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
   factorisations++;
   SW.cg_last = 0;
+  SW.factor_active = SW.active;
   x = b;
   SW.chol.solve(x.data());
   for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
@@ -747,7 +751,9 @@ bool ClusterSolver::solve_active(int na)
    itself (no regularisation), preconditioned by that factor restricted to
    them; its iterations limited to what a factorisation costs, and not
    tried when the last solve on this factor took more than half of that
-   (the factor has aged: factorise again); false: factorise */
+   (the factor has aged: factorise again), when more rows changed activity
+   since the factor than half of that, or for a while after failed tries;
+   false: factorise */
 
 bool ClusterSolver::solve_on_kept_factor(int n)
 {
@@ -755,7 +761,21 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   if (reuse_tolerance <= 0.0 || SW.key <= 0 || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return false;
   const double iteration = 2.0 * SW.chol.factor_nonzeros() + 2.0 * SW.Pp[n] + 10.0 * n;
   const int limit = static_cast<int>(SW.chol.factor_multiply_adds() / (reuse_break_even * iteration));
-  if (limit < 1 || 2 * SW.cg_last > limit) return false;
+  // below MIN_ITERATIONS it rarely pays: the helices' floc at mu_s 5 (its
+  // contacts sliding, so S moves more per step), limit ~3, failed in 197 of
+  // 207 tries, and a solve near the break-even saves nothing
+  if (limit < MIN_ITERATIONS || 2 * SW.cg_last > limit) return false;
+  if (SW.skip > 0) {    // the last tries failed: back off, 1, 2, 4 ... 1024 passes
+    SW.skip--;
+    return false;
+  }
+  // each row active now and not in the factor (or the reverse) is a change
+  // of rank one that the iterations must make up, one iteration or so each
+  // (a floc whose contacts slide and stick again from pass to pass): more
+  // such rows than the limit cannot pay
+  int changed = 0;
+  for (int k = 0; k < n; k++) changed += SW.active[k] != SW.factor_active[k];
+  if (changed > limit / 2) return false;
   const auto times = [&](const double *u, double *out) {
     SW.active_times(u, out);    // S with the inactive rows as identity rows, plus the regularisation
     for (int k = 0; k < n; k++) out[k] -= reg_active[k] * u[k];
@@ -767,7 +787,11 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   };
   const int it = conjugate_gradients(n, times, precondition, b_active.data(), lambda_active.data(), reuse_tolerance,
                                      limit, SW.cg);
-  if (it < 0) return false;
+  if (it < 0) {
+    SW.skip = 1 << std::min(SW.failures++, 10);
+    return false;
+  }
+  SW.failures = 0;
   cg_iterations += it;
   SW.cg_last = it;
   return true;

@@ -124,8 +124,9 @@ class ClusterSolver {
   // with the kinetic force along their f (ContactState of a solve of the
   // same contacts, e.g. the heun predictor after the step's first solve)
   // key: names the cluster (> 0; the same cluster, the same key, on any
-  // number of ranks): its last factorisation is kept for reuse_tolerance;
-  // 0: no history
+  // number of ranks): a large cluster keeps its workspace (order, assembly,
+  // factor analysis) and its last factorisation, for reuse_tolerance, under
+  // it; 0: the shared workspace, no kept factorisation
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out, const ContactState *start = nullptr, long long key = 0);
@@ -141,6 +142,7 @@ class ClusterSolver {
   static constexpr double REUSE_BREAK_EVEN = 4.5;
   double reuse_break_even = REUSE_BREAK_EVEN;
   static constexpr int KEPT_CLUSTERS = 4;    // large clusters whose factorisations are kept
+  static constexpr int MIN_ITERATIONS = 4;   // iterate on a kept factor only if a factorisation costs this many
 
   ClusterSolver();
   ~ClusterSolver();
