@@ -17,6 +17,7 @@
 #include "pair_fiber_friction.h"
 
 #include <algorithm>
+#include <array>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -611,4 +612,38 @@ TEST(Friction, DriftBoundTakesHeunStepsAgainInSubsteps)
   EXPECT_EQ(whole.redone, 0.0);
   EXPECT_GT(bounded.redone, 0.0);
   EXPECT_LE(bounded.gap, 1e-4);
+}
+
+TEST(Friction, KeptFactorisationsFollowTheDirectSolve)
+{
+  // A dense floc of the studies (bench/data: Fig. 5 theta_eq 0.6 at strain
+  // 1500, one cluster of ~780 of the 800 segments, ~500 contacts sticking)
+  // for 40 steps with kept factorisations (the default) and with reuse_factor
+  // no. Most solves must iterate on a kept factor, and eta_sp (the mean of
+  // the 40 steps) and the sticking contacts follow the direct solve: each
+  // solve to a relative residual of 1e-12, which bench_floc part 1d measured
+  // as 2e-13 in eta_sp over 200 steps (round-off alone 4e-14); 1e-11 leaves
+  // room for the chaos of the floc, and reuse_factor 1e-8 fails it (5e-10)
+  const auto run = [](const std::string &reuse) {
+    Lammps L;
+    L.cmds(std::string("units lj\natom_style fiberseg\nbond_style zero\nread_data ") + FIBER_BENCH_DATA +
+           "/floc_theta0.6.data\nbond_coeff *\nspecial_bonds lj 0.0 1.0 1.0\n"
+           "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 20 20\ntimestep 0.004\n"
+           "fix flow all deform 1 xz erate 1.0 remap v flip yes\n"
+           "fix move all fiber/inertialess eta0 1.0 substep 2" + reuse +
+           "\nfix joint all fiber/joint seff 0.05\ncompute s all stress/slenderbody\n"
+           "variable eta equal c_s[7]\nfix solves all ave/time 1 40 40 f_move[19] f_move[20] v_eta\nrun 40");
+    return std::array<double, 4>{output(L.fix("solves"), 1), output(L.fix("solves"), 2),
+                                 output(L.fix("solves"), 3), output(L.fix("move"), FixFiberInertialess::STICKING)};
+  };
+  const auto kept = run(""), direct = run(" reuse_factor no");
+  std::printf("[ reuse ] per solve: %.3f factorisations, %.2f iterations (direct: %.3f, %.2f); eta_sp %.12g vs "
+              "%.12g; sticking %g vs %g\n", kept[0], kept[1], direct[0], direct[1], kept[2], direct[2], kept[3],
+              direct[3]);
+  EXPECT_EQ(direct[1], 0.0);
+  EXPECT_GE(direct[0], 1.0);
+  EXPECT_LT(kept[0], 0.5);
+  EXPECT_GT(kept[1], 1.0);
+  EXPECT_LT(std::fabs(kept[2] - direct[2]), 1e-11 * std::fabs(direct[2]));
+  EXPECT_EQ(kept[3], direct[3]);
 }
