@@ -74,6 +74,11 @@ struct ClusterSolver::SchurWork {
   std::vector<char> factor_active;    // by position: the rows active in the kept factor
   int failures = 0, skip = 0;         // failed tries in a row; passes left before the next try
   ConjugateGradientWork cg;
+  void forget_factor()
+  {
+    chol.forget();
+    cg_last = failures = skip = 0;
+  }
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
   std::vector<int> group_start, group_contacts, mark;    // contacts of each fiber (or unjointed body)
@@ -266,10 +271,7 @@ ClusterSolver::~ClusterSolver()
 
 void ClusterSolver::forget_factors()
 {
-  for (SchurWork *w : schurs) {
-    w->chol.forget();
-    w->cg_last = w->failures = w->skip = 0;
-  }
+  for (SchurWork *w : schurs) w->forget_factor();
 }
 
 // the workspace of a large cluster named key: its own (a free one, or the
@@ -292,8 +294,7 @@ void ClusterSolver::select_schur(long long key)
     }
     if (pick->key != key) {
       pick->key = key;
-      pick->chol.forget();
-      pick->cg_last = pick->failures = pick->skip = 0;
+      pick->forget_factor();
     }
     schur = pick;
   }

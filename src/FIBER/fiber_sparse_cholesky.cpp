@@ -164,10 +164,15 @@ void SparseCholesky::analyze(int size, const int *Ap, const int *Ai)
   tree(Ap, Ai);
   find_supernodes();
   place_entries(Ap, Ai);
-  factor_madds = 0.0;    // column j of a panel of w columns and nrow rows: (nrow - j)^2 / 2
+  // the size and cost of the factor of this pattern: a panel of w columns
+  // and nrow rows holds w (w + 1) / 2 + (nrow - w) w entries, its column j
+  // costs (nrow - j)^2 / 2 multiply-adds
+  factor_nz = 0;
+  factor_madds = 0.0;
   for (int s = 0; s < ns; s++) {
-    const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
-    for (int j = 0; j < w; j++) factor_madds += 0.5 * static_cast<double>(nrow - j) * (nrow - j);
+    const long w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    factor_nz += w * (w + 1) / 2 + (nrow - w) * w;
+    for (long j = 0; j < w; j++) factor_madds += 0.5 * static_cast<double>(nrow - j) * (nrow - j);
   }
   kept_p.assign(Ap, Ap + n + 1);
   kept_i.assign(Ai, Ai + Ap[n]);
@@ -332,16 +337,6 @@ void SparseCholesky::solve(double *x) const
       }
     }
   }
-}
-
-long SparseCholesky::factor_nonzeros() const
-{
-  long nz = 0;
-  for (int s = 0; s < ns; s++) {
-    const long w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
-    nz += w * (w + 1) / 2 + (nrow - w) * w;
-  }
-  return nz;
 }
 
 }    // namespace FiberNumerics

@@ -33,12 +33,13 @@ class SparseCholesky {
   void forget() { factored = false; }
   double factor_multiply_adds() const { return factor_madds; }    // of one factor() of this pattern
   int supernodes() const { return ns; }
-  long factor_nonzeros() const;    // entries of L in the panels (lower triangles of the diagonal blocks)
+  long factor_nonzeros() const { return factor_nz; }    // entries of L in the panels (lower triangles of the diagonal blocks)
 
  private:
   using AlignedVector = std::vector<double, Eigen::aligned_allocator<double>>;
   int n = 0, ns = 0;
   bool factored = false;
+  long factor_nz = 0;
   double factor_madds = 0.0;
   // pattern
   std::vector<int> parent, count, flag, child_count;

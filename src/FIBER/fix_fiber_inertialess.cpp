@@ -41,11 +41,11 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
     max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
-    reuse_tolerance(DEFAULT_REUSE_TOLERANCE), forgot_step(-1),
+    forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0)
 {
-  double eta0 = -1.0;
+  double eta0 = -1.0, reuse_tolerance = DEFAULT_REUSE_TOLERANCE;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
                             "[predictor refine|solve] [substep no|<e-folds>] [drift no|<bound>] "

@@ -125,7 +125,6 @@ class FixFiberInertialess : public Fix {
   // last neighbor-list build
   bool neigh_flow, neigh_flow_set;
   bool predictor_refine;    // heun: the predictor reuses the step's first solve
-  double reuse_tolerance;   // large clusters solve on kept factors to this relative residual (0: never)
   bigint forgot_step;       // the step whose re-neighboring dropped the kept factors
   int saved_build_once;
   double **lamda0;

@@ -137,21 +137,10 @@ FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
 # default). Each rank drops its kept factors when the lists are rebuilt
 # (atoms may change ranks then) and a cluster's factor is found by its
 # smallest tag, so the same solves reuse the same factors on any number of
-# ranks; the solves' counts go to their own file (f_move[19], f_move[20])
-DENSE_FLOC = """
-units lj
-atom_style fiberseg
-bond_style zero
-read_data {data}
-bond_coeff *
-special_bonds lj 0.0 1.0 1.0
-pair_style fiber/friction normal implicit
-pair_coeff * * scaled 900 20 20
-timestep 0.004
-fix flow all deform 1 xz erate 1.0 remap v flip yes
-fix move all fiber/inertialess eta0 1.0 substep 2
-fix joint all fiber/joint seff 0.05
-compute sig all stress/slenderbody
+# ranks; the solves' counts go to their own file (f_move[19], f_move[20]).
+# The settings of FLOC_BUILD, with sub-steps
+DENSE_FLOC = FLOC_BUILD[:FLOC_BUILD.index("thermo")].replace("read_data fibers.data", "read_data {data}").replace(
+    "fix move all fiber/inertialess eta0 1.0\n", "fix move all fiber/inertialess eta0 1.0 substep 2\n") + """compute sig all stress/slenderbody
 compute p all property/atom px py pz
 fix out all ave/time 25 1 25 c_sig[1] c_sig[5] c_sig[7] c_sig[13] f_move[5] f_move[9] f_move[10] file stress.txt format " %.17g"
 fix solves all ave/time 1 100 100 f_move[19] f_move[20] file solves.txt
