@@ -849,29 +849,6 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
     for (int r = 0; r < nr; r++)
       if (active_index[r] >= 0) lambda_contact[r] = lambda_active[active_index[r]];
   }
-  // contact forces; the joints again with them: lam_K = W_K^-1 (rhs_K - J_K
-  // (Vk + M gc)), which is z_K - W_K^-1 B_K lam_c
-  gen.assign(nb, Vec6::Zero());
-  for (int r = 0; r < nr; r++)
-    if (rows[r].active) add_row_force(r, contacts, lambda_contact[r], gen);
-  mobility_times(gen, V);
-  for (int s = 0; s < nb; s++) V[s] += Vk[s];
-  for (int K = 0; K < nchains; K++) {
-    const Chain &c = *chains[K];
-    double *l = &lamJ[c.off];
-    if (chain_couplings[K].empty()) {
-      std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
-    } else {
-      chain_rows(K, V, l);
-      for (int i = 0; i < c.n; i++) l[i] = rhsJ[c.off + i] - l[i];
-      c.solve(l);
-    }
-    add_chain_forces(K, l, gen);
-  }
-  // generalised constraint forces and the velocities
-  for (int s = 0; s < nb; s++) g[s] += gen[s];
-  mobility_times(gen, V);
-  for (int s = 0; s < nb; s++) V[s] += Vk[s];
   changed = false;
   for (int c = 0; c < nc; c++)
     if (contact_normal[c] >= 0 && pressed[c]) {
@@ -899,6 +876,38 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
     }
   }
   return true;
+}
+
+/* the constraint forces of the last pass's contact forces: the joints again
+   with them, lam_K = W_K^-1 (rhs_K - J_K (Vk + M gc)), which is z_K - W_K^-1
+   B_K lam_c; the generalised forces and the velocities. Only the pass that
+   ends the solve needs them (the Coulomb and release tests read the
+   contact forces alone), so a pass that changes the active set skips them */
+
+void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contacts)
+{
+  const int nb = static_cast<int>(body.size()), nr = static_cast<int>(rows.size());
+  gen.assign(nb, Vec6::Zero());
+  for (int r = 0; r < nr; r++)
+    if (rows[r].active) add_row_force(r, contacts, lambda_contact[r], gen);
+  mobility_times(gen, V);
+  for (int s = 0; s < nb; s++) V[s] += Vk[s];
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    double *l = &lamJ[c.off];
+    if (chain_couplings[K].empty()) {
+      std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
+    } else {
+      chain_rows(K, V, l);
+      for (int i = 0; i < c.n; i++) l[i] = rhsJ[c.off + i] - l[i];
+      c.solve(l);
+    }
+    add_chain_forces(K, l, gen);
+  }
+  // generalised constraint forces and the velocities
+  for (int s = 0; s < nb; s++) g[s] += gen[s];
+  mobility_times(gen, V);
+  for (int s = 0; s < nb; s++) V[s] += Vk[s];
 }
 
 /* largest violation of the solved rows (joints, hinges, active contact
@@ -995,6 +1004,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     out.iterations = pass + 1;
     bool changed = false;
     if (!active_set_pass(contacts, out, changed)) break;
+    if (!changed || pass == 2 * nc) constraint_forces(contacts);
     if (!changed) break;
   }
   finish(contacts, out);

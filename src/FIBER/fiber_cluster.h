@@ -173,6 +173,7 @@ class ClusterSolver {
   void set_couplings(const std::vector<ClusterContact> &contacts);
   void build_schur(const std::vector<ClusterContact> &contacts);
   bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
+  void constraint_forces(const std::vector<ClusterContact> &contacts);
   double residual(const std::vector<ClusterContact> &contacts);
   void finish(const std::vector<ClusterContact> &contacts, ClusterResult &out);
 
