@@ -154,8 +154,7 @@ ReuseRun reuse_run(const std::string &reuse, bool moved, int steps, MPI_Comm com
   Fix *snap = L.lmp->modify->fix[L.lmp->modify->find_fix("snap")];
   ReuseRun r;
   const double t0 = now();
-  // one run in pieces: start/stop keep fix deform's tilt continuous (without
-  // them each run restarts the tilt from the first run's start)
+  // one run in pieces, fix deform's ramp that of the whole run
   const std::string piece = "run 10 start 0 stop " + std::to_string(steps);
   for (int s = 0; s < steps; s += 10) {
     L.cmd(piece + (s == 0 ? " post no" : " pre no post no"));

@@ -39,12 +39,13 @@ constexpr int NHIST = 9;
 
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
-    pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0), resolve_first(0),
-    max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true), neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
-    forgot_step(-1),
+    pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0),
+    resolve_first(0), max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true),
+    neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0)
 {
+  set_up_steps[0] = set_up_steps[1] = -1;
   double eta0 = -1.0, reuse_tolerance = DEFAULT_REUSE_TOLERANCE;
   const std::string usage = "; usage: fix ID group fiber/inertialess eta0 <value> "
                             "[scheme euler|ab2|heun] [re_factor <f> | re <r_e>] [reneighbor flow|lammps] "
@@ -396,6 +397,8 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
 void FixFiberInertialess::setup(int /*vflag*/)
 {
   dtv = update->dt;
+  set_up_steps[0] = update->firststep;
+  set_up_steps[1] = update->laststep;
   comm_cutoff = std::max(comm->cutghostuser, neighbor->cutneighmax);
   if (!(comm_cutoff > 0.0)) comm_cutoff = 1e300;    // no ghosts to leave behind: no check
   if (joint) {
@@ -413,6 +416,34 @@ void FixFiberInertialess::setup(int /*vflag*/)
   exchange->wall[0] = exchange->wall[1] = 0.0;
   // AB2 weights assume equal steps: after a change of timestep start again
   if (history_valid && history_dt != dtv) history_valid = 0;
+}
+
+/* ----------------------------------------------------------------------
+   The first step of a run without set-up ('run N pre no': LAMMPS calls no
+   init() and no setup()). fix deform keeps the start of the run it was last
+   set up for (FixDeform::init takes the box at the first step of a run as
+   the start of its ramp, the run's length for its rates) and would set the
+   box from there at this step, moving the tilt back by the strain of that
+   run: the sheared images jump. Its set-up for this run is what 'pre yes'
+   does (with run's start/stop it gives the box of start and stop as
+   before), so the box goes on continuously. Where that changes the box
+   rates beyond round-off (the run before was 'run 0', set up for no flow),
+   the velocities are solved again, as setup() does.
+------------------------------------------------------------------------- */
+
+void FixFiberInertialess::continue_deform()
+{
+  set_up_steps[0] = update->firststep;
+  set_up_steps[1] = update->laststep;
+  if (!deform) return;
+  double before[6], scale = 0.0, change = 0.0;
+  for (int k = 0; k < 6; k++) before[k] = domain->h_rate[k];
+  deform->init();
+  for (int k = 0; k < 6; k++) {
+    scale = std::max(scale, std::fabs(domain->h_rate[k]));
+    change = std::max(change, std::fabs(domain->h_rate[k] - before[k]));
+  }
+  if (change > 1e-12 * scale) resolve_first = 1;
 }
 
 /* ----------------------------------------------------------------------
@@ -438,6 +469,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
 
+  if (update->firststep != set_up_steps[0] || update->laststep != set_up_steps[1]) continue_deform();
   if (resolve_first) {
     solve_velocities(VelocitySolve::Stage::Full, false, false);
     resolve_first = 0;

@@ -5,6 +5,7 @@
 #include "lammps_fixture.h"
 
 #include "atom_vec_fiberseg.h"
+#include "domain.h"
 #include "fiber_quaternion.h"
 #include "fiber_resistance.h"
 
@@ -189,6 +190,37 @@ TEST(Inertialess, RestartContinuesExactly)
         EXPECT_NEAR(A.lmp->atom->v[ia][k], B.lmp->atom->v[ib][k], 1e-12) << scheme;
       }
       for (int k = 0; k < 4; k++) EXPECT_NEAR(qa[ia][k], qb[ib][k], 1e-13) << scheme;
+    }
+  }
+}
+
+// 'run N pre no' skips fix deform's set-up, which would restart the box
+// from the start of the run it was last set up for (a tilt jump back by that
+// run's strain); this fix sets it up for the run, so the shear goes on as in
+// one run, with or without run's start/stop
+TEST(Inertialess, RunsWithoutSetUpContinueTheShear)
+{
+  const std::vector<double> re = {3.0, 10.5};
+  const std::vector<Eigen::Vector3d> p = {Eigen::Vector3d(0.6, 0.5, 0.62), Eigen::Vector3d(-0.3, 0.1, 0.9)};
+  Lammps A;
+  isolated_segments(A, tmp("pre.data"), re, p, "ab2", 0.01);
+  A.cmd("run 30");
+  const double xz = A.lmp->domain->xz;
+  ASSERT_NEAR(xz, 0.3 * A.lmp->domain->zprd, 1e-12);    // erate 1, strain 0.3
+  for (const char *run : {"run 10", "run 10 start 0 stop 30"}) {
+    for (const bool zero_first : {false, true}) {
+      Lammps B;
+      isolated_segments(B, tmp("pre.data"), re, p, "ab2", 0.01);
+      // 'run 0' sets fix deform up for no flow, which a later run without
+      // set-up kept before
+      if (zero_first) B.cmd("run 0");
+      else B.cmd(std::string(run) + " post no");
+      for (int k = zero_first ? 0 : 1; k < 3; k++) B.cmd(std::string(run) + " pre no post no");
+      EXPECT_NEAR(B.lmp->domain->xz, xz, 1e-12) << run << (zero_first ? " after run 0" : "");
+      EXPECT_NEAR(B.lmp->domain->h_rate[4], A.lmp->domain->h_rate[4], 1e-12) << run;
+      for (int tag = 1; tag <= 2; tag++)
+        for (int k = 0; k < 3; k++)
+          EXPECT_NEAR(A.lmp->atom->x[A.local(tag)][k], B.lmp->atom->x[B.local(tag)][k], 1e-12) << run;
     }
   }
 }
