@@ -25,10 +25,11 @@ action () {
   fi
 }
 
-for file in atom_vec_fiberseg.cpp atom_vec_fiberseg.h \
-            fix_fiber_inertialess.cpp fix_fiber_inertialess_substep.cpp fix_fiber_inertialess.h \
-            compute_stress_slenderbody.cpp compute_stress_slenderbody.h \
-            fiber_flow.cpp fiber_flow.h fiber_resistance.cpp fiber_resistance.h \
-            fiber_quaternion.h fiber_segment_velocity.h; do
-  action $file
+# every source of the package but the plugin's registration (fiber_register.*,
+# which a LAMMPS build does through the style macros of the headers)
+for file in *.cpp *.h; do
+  case $file in
+    fiber_register.*) ;;
+    *) action $file ;;
+  esac
 done

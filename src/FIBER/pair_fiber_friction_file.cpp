@@ -96,6 +96,12 @@ Entry read_entry(LAMMPS *lmp, const std::string &file, const std::string &set)
 }
 }    // namespace
 
+// the potentials of the FIBER source tree (CMake build); in a LAMMPS tree
+// (src/FIBER/Install.sh) files are found by path or LAMMPS_POTENTIALS
+#ifndef FIBER_SOURCE_POTENTIALS
+#define FIBER_SOURCE_POTENTIALS ""
+#endif
+
 std::string LAMMPS_NS::fiber_potential_path(const std::string &file)
 {
   if (exists(file) || utils::strmatch(file, "^/")) return file;

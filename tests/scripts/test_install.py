@@ -5,7 +5,11 @@ P/bin/lmp_fiber runs without any library path set and lists the FIBER styles
 (-h), finds the installed potentials by name; /usr/bin/python3 with
 PYTHONPATH=P/lib/python3.X/dist-packages imports lammps_fiber, which loads
 P/lib/libfiber.so; a tiny CMake project builds against find_package(FIBER).
-Prints 'N passed, M failed'."""
+The other route, src/FIBER copied into a LAMMPS source tree: its Install.sh
+copies every source but the plugin's registration into src/, each of which
+then compiles against the LAMMPS headers alone (-fsyntax-only), and
+'Install.sh 0' removes them again. Prints 'N passed, M failed'."""
+import concurrent.futures
 import glob
 import os
 import shutil
@@ -18,6 +22,7 @@ from fibertest import BUILD, Results  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONSUMER = os.path.join(HERE, "..", "install")
+PACKAGE = os.path.join(HERE, "..", "..", "src", "FIBER")
 # the environment of a user: none of the build's variables
 CLEAN = {k: v for k, v in os.environ.items()
          if k not in ("FIBER_BUILD_DIR", "FIBER_LIBRARY", "PYTHONPATH", "LD_LIBRARY_PATH", "LAMMPS_POTENTIALS")}
@@ -28,6 +33,40 @@ def run(cmd, cwd, env=CLEAN, timeout=300):
     p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout,
                        stdin=subprocess.DEVNULL)
     return p.returncode, p.stdout + p.stderr
+
+
+def lammps_source_dir():
+    """src/ of the LAMMPS source the build used (FIBER_LAMMPS_SOURCE_CACHE)"""
+    with open(os.path.join(BUILD, "CMakeCache.txt")) as f:
+        cache = dict(ln.split("=", 1) for ln in f.read().splitlines() if "=" in ln and not ln.startswith(("#", "//")))
+    found = glob.glob(os.path.join(cache.get("FIBER_LAMMPS_SOURCE_CACHE:PATH", "/none"), "lammps-*", "src"))
+    return found[0] if found else None
+
+
+def check_copy_route(res, top):
+    """src/FIBER in a LAMMPS-like src/ tree: sh Install.sh 1, compile, sh Install.sh 0"""
+    src = os.path.join(top, "src")
+    shutil.copytree(PACKAGE, os.path.join(src, "FIBER"))
+    want = sorted(f for f in os.listdir(PACKAGE) if f.endswith((".cpp", ".h")) and not f.startswith("fiber_register."))
+    rc, log = run(["sh", "Install.sh", "1"], os.path.join(src, "FIBER"))
+    got = sorted(f for f in os.listdir(src) if os.path.isfile(os.path.join(src, f)))
+    res.check(rc == 0 and got == want, "Install.sh 1 copies every source of src/FIBER but fiber_register.* into src/",
+              f"rc {rc} {log[-500:]}; missing {sorted(set(want) - set(got))}, extra {sorted(set(got) - set(want))}")
+    lammps_src = lammps_source_dir()
+    res.check(lammps_src is not None, "the build's LAMMPS source tree", BUILD)
+    if lammps_src:
+        def compile_one(name):
+            cmd = ["mpicxx", "-std=c++17", "-fsyntax-only", "-Wno-psabi", "-I" + src, "-I" + lammps_src,
+                   "-I/usr/include/eigen3", name]
+            return name, run(cmd, src)
+        with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+            results = list(pool.map(compile_one, [f for f in got if f.endswith(".cpp")]))
+        bad = [(name, log[-600:]) for name, (rc, log) in results if rc != 0]
+        res.check(results and not bad, f"the {len(results)} copied sources compile in src/ against the LAMMPS headers "
+                  "alone (no FIBER build definitions)", str(bad[:2]))
+    rc, log = run(["sh", "Install.sh", "0"], os.path.join(src, "FIBER"))
+    left = [f for f in os.listdir(src) if os.path.isfile(os.path.join(src, f))]
+    res.check(rc == 0 and not left, "Install.sh 0 removes them from src/ again", f"rc {rc}, left {left}")
 
 
 def main():
@@ -85,6 +124,7 @@ def main():
         rc, log = run([os.path.join(build, "consumer")], top)
         res.check(rc == 0 and "fiberseg registered 1, 1 segment" in log and prefix in log,
                   "the consumer registers the styles of the installed libfiber", log[-800:])
+    check_copy_route(res, top)
     if not res.failed:
         shutil.rmtree(top, ignore_errors=True)
     res.finish()
