@@ -58,7 +58,7 @@ struct ClusterSolver::SchurWork {
   std::vector<int> rank;          // position of each row in the fill-reducing order
   std::vector<int> Pp, Pi;        // upper triangle by position, columns sorted
   std::vector<double> Px;
-  std::vector<int> start, at, by_row, by_column;    // workspace of assemble
+  std::vector<int> start, at, by_row, by_column;    // workspace of assemble (at: of set_order too)
   std::vector<int> dest;                            // entry of Px of each contribution, in the order added
   std::vector<unsigned long long> kept_ij;          // the positions of the last assembly, in that order
   static unsigned long long pack(const Entry &e)
@@ -83,6 +83,7 @@ struct ClusterSolver::SchurWork {
   std::vector<int> row_start;                        // rows of each contact
   std::vector<int> group_start, group_contacts, mark;    // contacts of each fiber (or unjointed body)
   Sparse contact_pattern;                            // lower triangle of the contact graph
+  std::vector<int> pattern_outer, pattern_inner;          // set_order: the contact graph of this solve
   std::vector<int> kept_outer, kept_inner, kept_order;    // the last ordering and its pattern
   void set_order(int nc, const std::vector<int> &contact_groups);
   void add(int r, int q, double v)    // field by field: an Entry built whole on the stack and copied stalls the store
@@ -118,7 +119,7 @@ void ClusterSolver::SchurWork::set_order(int nc, const std::vector<int> &contact
     group_contacts[at[contact_groups[2 * c]]++] = c;
     if (contact_groups[2 * c + 1] != contact_groups[2 * c]) group_contacts[at[contact_groups[2 * c + 1]]++] = c;
   }
-  std::vector<int> &outer = start, &inner = at;
+  std::vector<int> &outer = pattern_outer, &inner = pattern_inner;
   outer.assign(nc + 1, 0);
   inner.clear();
   mark.assign(nc, -1);
