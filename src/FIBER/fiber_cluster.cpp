@@ -270,15 +270,31 @@ ClusterSolver::~ClusterSolver()
   for (SchurWork *w : schurs) delete w;
 }
 
+// every rank drops its kept factors at a re-neighboring (atoms may change
+// ranks then), and the workspaces of clusters not solved since the last such
+// call (merged, split or gone: a cluster's key is its smallest tag)
 void ClusterSolver::forget_factors()
 {
-  for (SchurWork *w : schurs) w->forget_factor();
+  size_t keep = 1;
+  for (size_t k = 1; k < schurs.size(); k++) {
+    if (schurs[k]->used <= forgotten_at) {
+      delete schurs[k];
+      continue;
+    }
+    schurs[k]->forget_factor();
+    schurs[keep++] = schurs[k];
+  }
+  schurs.resize(keep);
+  schurs[0]->forget_factor();
+  forgotten_at = calls;
 }
 
-// the workspace of a large cluster named key: its own (a free one, or the
-// one used longest ago, taken over), so that its order, assembly positions,
-// factor analysis and factor stay while other large clusters are solved in
-// between (several clusters of a floc, each step); else the shared one
+// the workspace of a large cluster named key: its own, so that its order,
+// assembly positions, factor analysis and factor stay while other large
+// clusters are solved in between (several clusters of a floc, each step).
+// Every large cluster has one, however many a rank solves: which factors
+// are kept does not depend on how the clusters fall on the ranks. Else the
+// shared one
 void ClusterSolver::select_schur(long long key)
 {
   calls++;
@@ -287,12 +303,7 @@ void ClusterSolver::select_schur(long long key)
     SchurWork *pick = nullptr;
     for (size_t k = 1; k < schurs.size() && !pick; k++)
       if (schurs[k]->key == key) pick = schurs[k];
-    if (!pick && static_cast<int>(schurs.size()) <= KEPT_CLUSTERS) pick = schurs.emplace_back(new SchurWork);
-    if (!pick) {
-      pick = schurs[1];
-      for (size_t k = 2; k < schurs.size(); k++)
-        if (schurs[k]->used < pick->used) pick = schurs[k];
-    }
+    if (!pick) pick = schurs.emplace_back(new SchurWork);
     if (pick->key != key) {
       pick->key = key;
       pick->forget_factor();

@@ -130,7 +130,7 @@ class ClusterSolver {
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out, const ContactState *start = nullptr, long long key = 0);
-  void forget_factors();    // no kept factorisation is reused after this
+  void forget_factors();    // no kept factorisation is reused after this (and idle workspaces go)
   static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
@@ -141,7 +141,6 @@ class ClusterSolver {
   // dense floc of bench_floc, bench/README.md)
   static constexpr double REUSE_BREAK_EVEN = 4.5;
   double reuse_break_even = REUSE_BREAK_EVEN;
-  static constexpr int KEPT_CLUSTERS = 4;    // large clusters whose factorisations are kept
   static constexpr int MIN_ITERATIONS = 4;   // iterate on a kept factor only if a factorisation costs this many
 
   ClusterSolver();
@@ -190,8 +189,8 @@ class ClusterSolver {
   void select_schur(long long key);
 
   SchurWork *schur;                   // that of this call: one of schurs
-  std::vector<SchurWork *> schurs;    // [0]: no key; then one per kept cluster
-  unsigned long long calls = 0;
+  std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
+  unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
   int factorisations = 0, cg_iterations = 0;    // of this call
   std::vector<Chain *> chains;
   int nchains = 0;

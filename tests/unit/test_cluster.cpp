@@ -496,6 +496,35 @@ TEST(Cluster, KeptFactorOnlyForItsClusterWhileItPays)
   EXPECT_FALSE(reused(b, 7));
 }
 
+// every large cluster keeps its own factor however many a rank solves
+// (which factors are kept must not depend on how clusters fall on ranks)
+TEST(Cluster, EveryLargeClusterKeepsItsFactor)
+{
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const ChainRaft a(0.0), b(0.003);
+  ClusterSolver solver;
+  solver.schur_dense_max = 0;
+  solver.reuse_tolerance = 1e-12;
+  solver.reuse_break_even = 1e-6;
+  ClusterResult r;
+  const int clusters = 9;
+  for (int key = 1; key <= clusters; key++) {
+    solver.solve(flow, a.bodies, a.joints, a.contacts, r, nullptr, key);
+    EXPECT_GE(r.factorisations, 1) << key;
+  }
+  for (int round = 0; round < 2; round++)
+    for (int key = 1; key <= clusters; key++) {
+      const ChainRaft &moved = round ? a : b;
+      solver.solve(flow, moved.bodies, moved.joints, moved.contacts, r, nullptr, key);
+      EXPECT_TRUE(r.ok);
+      EXPECT_EQ(r.factorisations, 0) << "cluster " << key << " of " << clusters << ", round " << round;
+    }
+  solver.forget_factors();
+  solver.solve(flow, b.bodies, b.joints, b.contacts, r, nullptr, 1);
+  EXPECT_GE(r.factorisations, 1) << "forgotten";
+}
+
 TEST(Cluster, StartFromAnEarlierActiveSet)
 {
   // heun's predictor starts from the active set of the step's first solve:
