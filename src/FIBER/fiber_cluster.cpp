@@ -509,7 +509,9 @@ void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
 {
   const int nr = static_cast<int>(rows.size());
   couplings.clear();
-  chain_couplings.resize(nchains);
+  // never shrunk: the lists keep their memory from one cluster to the next
+  // (a step solves clusters of many sizes)
+  if (static_cast<int>(chain_couplings.size()) < nchains) chain_couplings.resize(nchains);
   for (int K = 0; K < nchains; K++) chain_couplings[K].clear();
   field.assign(body.size(), Vec6::Zero());
   size_t used = 0;
