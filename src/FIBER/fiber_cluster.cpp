@@ -729,8 +729,7 @@ bool ClusterSolver::solve_active(int na)
     }
     return true;
   }
-  // S over all rows, the inactive ones as identity rows; friction rows
-  // regularised on the diagonal (the last entry of each column)
+  // S over all rows, the inactive ones as identity rows
   SW.Ax.resize(SW.Px.size());
   for (int k = 0; k < nr; k++) {
     const bool on = SW.active[k];
@@ -738,16 +737,40 @@ bool ClusterSolver::solve_active(int na)
       const int i = SW.Pi[p];
       SW.Ax[p] = on && SW.active[i] ? SW.Px[p] : 0.0;
     }
-    const int d = SW.Pp[k + 1] - 1;    // the diagonal
-    if (!on) SW.Ax[d] = 1.0;
-    else if (SW.friction_diag[k]) {
+    if (!on) SW.Ax[SW.Pp[k + 1] - 1] = 1.0;    // the diagonal: the last entry of each column
+  }
+  if (solve_on_kept_factor(n)) return true;
+  // S_AA itself first: where no active row's pivot falls below PIVOT_MIN of
+  // its diagonal (no contact row depends on the others), its factor solves
+  // the rows to round-off, better than the regularised one would after its
+  // refinement ((REGULARISE / pivot ratio)^3), in one solve instead of three
+  // and two products with S
+  factorisations++;    // tried or done: the work is spent either way
+  if (SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) {
+    bool independent = true;
+    for (int k = 0; k < nr && independent; k++) {
+      const double l = SW.chol.diagonal(k);
+      independent = !SW.active[k] || l * l >= PIVOT_MIN * SW.Ax[SW.Pp[k + 1] - 1];
+    }
+    if (independent) {
+      SW.cg_last = 0;
+      SW.factor_active = SW.active;
+      x = b;
+      SW.chol.solve(x.data());
+      return true;
+    }
+  }
+  // rows that (nearly) depend on others (redundant sticking contacts): the
+  // friction rows regularised on the diagonal, so that they share the force
+  for (int k = 0; k < nr; k++) {
+    const int d = SW.Pp[k + 1] - 1;
+    if (SW.active[k] && SW.friction_diag[k]) {
       reg_active[k] = REGULARISE * SW.Px[d];
       SW.Ax[d] += reg_active[k];
     }
   }
-  if (solve_on_kept_factor(n)) return true;
-  if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
   factorisations++;
+  if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
   SW.cg_last = 0;
   SW.factor_active = SW.active;
   x = b;

@@ -106,11 +106,13 @@ struct ClusterResult {
 // the same fibers), and the joints follow from two solves per fiber.
 // A contact row is a direction d with the levers r of its two bodies: it
 // asks d.[(v_b + w_b x r_b) - (v_a + w_a x r_a)]; its couplings go through
-// the body velocities u = M (d, r x d) it causes. Friction rows carry a
-// relative regularisation of 1e-10 of their diagonal, removed again by two
-// steps of iterative refinement: sticking contacts in excess of the degrees
-// of freedom (several contacts between two stiff fibers) share the force
-// instead of making S singular.
+// the body velocities u = M (d, r x d) it causes. Sticking contacts in
+// excess of the degrees of freedom (several contacts between two stiff
+// fibers) would make S singular: there the friction rows carry a relative
+// regularisation of 1e-10 of their diagonal, removed again by two steps of
+// iterative refinement, so that they share the force. The dense path always
+// does so; the sparse path factorises S_AA itself first and regularises only
+// where a pivot shows a row that (nearly) depends on others (PIVOT_MIN).
 // With reuse_tolerance > 0, a pass of a large cluster whose S has the
 // pattern of the last factorisation of the same cluster (key: the same
 // contacts in the same order) is solved by conjugate gradients on the
@@ -134,6 +136,11 @@ class ClusterSolver {
   static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
+  // sparse path: a pivot below this fraction of its row's diagonal marks a
+  // row that (nearly) depends on others; the factor is then regularised.
+  // Below ~1e-7 the regularised solve with its two refinement steps is the
+  // more accurate one ((REGULARISE / r)^3 against the round-off 1e-16 / r)
+  static constexpr double PIVOT_MIN = 1e-7;
   double reuse_tolerance = 0.0;    // relative residual of the solves on a kept factor; 0: factorise every pass
   // a factorisation's multiply-adds over those of one iteration at which
   // the two cost the same (the panels' dense kernels run this much faster

@@ -34,6 +34,13 @@ class SparseCholesky {
   double factor_multiply_adds() const { return factor_madds; }    // of one factor() of this pattern
   int supernodes() const { return ns; }
   long factor_nonzeros() const { return factor_nz; }    // entries of L in the panels (lower triangles of the diagonal blocks)
+  // L_kk of the last factor(): L_kk^2 is the pivot of row k, A_kk less what
+  // the earlier rows explain of it
+  double diagonal(int k) const
+  {
+    const int s = col_super[k], j = k - super[s];
+    return Lx[Lp[s] + static_cast<long>(j) * (Rp[s + 1] - Rp[s]) + j];
+  }
 
  private:
   using AlignedVector = std::vector<double, Eigen::aligned_allocator<double>>;

@@ -283,23 +283,30 @@ TEST(Cluster, RedundantStickingContactsShareTheForce)
   std::vector<ClusterContact> c;
   for (const double s : {-0.9, -0.3, 0.3, 0.9})
     c.push_back({0, 1, {s, 0, 0.1}, {s, 0, -0.1}, {0, 0, 1}, 1.0, 50.0, 0.0, Eigen::Vector3d::Zero()});
-  ClusterResult r;
-  solve_cluster(still, bodies, {}, c, r);
-  ASSERT_TRUE(r.ok);
-  Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  for (const auto &st : r.contacts) {
-    EXPECT_TRUE(st.stick);
-    EXPECT_LT(st.slip.norm(), 1e-12);
-    EXPECT_LT(st.f.norm(), 1.0);
-    total += st.f;
+  // dense S, and the sparse path, which factorises S_AA unregularised first
+  // and must find the dependent rows by their pivots
+  for (const int dense_max : {ClusterSolver::SCHUR_DENSE_MAX, 0}) {
+    ClusterSolver solver;
+    solver.schur_dense_max = dense_max;
+    ClusterResult r;
+    solver.solve(still, bodies, {}, c, r);
+    ASSERT_TRUE(r.ok) << dense_max;
+    if (dense_max == 0) EXPECT_EQ(r.factorisations, 2) << "S_AA itself (not positive definite or rejected by its pivots), then regularised";
+    Eigen::Vector3d total = Eigen::Vector3d::Zero();
+    for (const auto &st : r.contacts) {
+      EXPECT_TRUE(st.stick);
+      EXPECT_LT(st.slip.norm(), 1e-12) << dense_max;
+      EXPECT_LT(st.f.norm(), 1.0) << dense_max;
+      total += st.f;
+    }
+    // internal forces: the pair's constraint forces cancel, and the friction
+    // on body 1 drags body 0 along (some of the push, not all of it)
+    EXPECT_LT((r.Fc[0] + r.Fc[1]).norm(), 1e-12) << dense_max;
+    EXPECT_LT((total + r.Fc[0]).norm(), 1e-12) << dense_max;
+    EXPECT_GT(total.norm(), 0.0);
+    EXPECT_LT(total.norm(), Eigen::Vector3d(0.3, 0.1, 0).norm());
+    EXPECT_LT(r.residual, 1e-12) << dense_max;
   }
-  // internal forces: the pair's constraint forces cancel, and the friction on
-  // body 1 drags body 0 along (some of the push, not all of it)
-  EXPECT_LT((r.Fc[0] + r.Fc[1]).norm(), 1e-12);
-  EXPECT_LT((total + r.Fc[0]).norm(), 1e-12);
-  EXPECT_GT(total.norm(), 0.0);
-  EXPECT_LT(total.norm(), Eigen::Vector3d(0.3, 0.1, 0).norm());
-  EXPECT_LT(r.residual, 1e-12);
 }
 
 TEST(Cluster, ImplicitNormalForce)
