@@ -746,36 +746,29 @@ bool ClusterSolver::solve_active(int na)
   // refinement ((REGULARISE / pivot ratio)^3), in one solve instead of three
   // and two products with S
   factorisations++;    // tried or done: the work is spent either way
-  if (SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) {
-    bool independent = true;
-    for (int k = 0; k < nr && independent; k++) {
-      const double l = SW.chol.diagonal(k);
-      independent = !SW.active[k] || l * l >= PIVOT_MIN * SW.Ax[SW.Pp[k + 1] - 1];
-    }
-    if (independent) {
-      SW.cg_last = 0;
-      SW.factor_active = SW.active;
-      x = b;
-      SW.chol.solve(x.data());
-      return true;
-    }
+  bool independent = SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data());
+  for (int k = 0; k < nr && independent; k++) {
+    const double l = SW.chol.diagonal(k);
+    independent = !SW.active[k] || l * l >= PIVOT_MIN * SW.Ax[SW.Pp[k + 1] - 1];
   }
-  // rows that (nearly) depend on others (redundant sticking contacts): the
-  // friction rows regularised on the diagonal, so that they share the force
-  for (int k = 0; k < nr; k++) {
-    const int d = SW.Pp[k + 1] - 1;
-    if (SW.active[k] && SW.friction_diag[k]) {
-      reg_active[k] = REGULARISE * SW.Px[d];
-      SW.Ax[d] += reg_active[k];
+  if (!independent) {
+    // rows that (nearly) depend on others (redundant sticking contacts): the
+    // friction rows regularised on the diagonal, so that they share the force
+    for (int k = 0; k < nr; k++) {
+      const int d = SW.Pp[k + 1] - 1;
+      if (SW.active[k] && SW.friction_diag[k]) {
+        reg_active[k] = REGULARISE * SW.Px[d];
+        SW.Ax[d] += reg_active[k];
+      }
     }
+    factorisations++;
+    if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
   }
-  factorisations++;
-  if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
   SW.cg_last = 0;
   SW.factor_active = SW.active;
   x = b;
   SW.chol.solve(x.data());
-  for (int it = 0; it < 2; it++) {    // remove the bias of the regularisation
+  for (int it = 0; !independent && it < 2; it++) {    // remove the bias of the regularisation
     SW.active_times(x.data(), res.data());
     res = b - res + reg.cwiseProduct(x);
     SW.chol.solve(res.data());

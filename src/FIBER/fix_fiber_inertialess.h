@@ -103,7 +103,7 @@ class FixFiberInertialess : public Fix {
   class FixFiberJoint *joint;    // fibers (joint and hinge rows), if defined
   class PairFiberFriction *pair; // contact records (friction, implicit normals), if recorded
   class Fix *deform;             // fix deform, whose box must follow our positions
-  bigint set_up_steps[2];           // first and last step of the run setup() last ran for (else a run 'pre no')
+  bigint set_up_steps[2];        // first and last step of the run setup() last ran for (else a run 'pre no')
 
   // AB2 history per atom (allocated only for scheme ab2, MODEL.md 7.4):
   // 0-2 relative velocity u = v - U(x) of the previous solve, 3-5 omega of the
