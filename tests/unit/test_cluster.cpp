@@ -15,6 +15,13 @@ using namespace FiberNumerics;
 namespace {
 const AmbientFlow still;
 
+// simple shear of rate 1 in a box of 100 (x velocity grows along z)
+AmbientFlow shear_flow()
+{
+  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
+  return ambient_flow(h, hr, z, z);
+}
+
 ClusterBody body(const Eigen::Vector3d &x, const Eigen::Vector3d &p, const Eigen::Vector3d &F = Eigen::Vector3d::Zero())
 {
   return {x, p.normalized(), 1.0, segment_mobility(1.0, 10.0, 1.0), F, Eigen::Vector3d::Zero()};
@@ -129,8 +136,7 @@ TEST(Cluster, OrderOfContactsDoesNotMatter)
 TEST(Cluster, JointsAloneMatchTheChainSolve)
 {
   // a three-segment chain in shear with ball joints only (no hinge torque)
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   const Eigen::Vector3d p0 = Eigen::Vector3d(0.3, 0.4, 0.8).normalized(), p1 = Eigen::Vector3d(0.2, 0.5, 0.8).normalized(),
                         p2 = Eigen::Vector3d(0.1, 0.5, 0.85).normalized();
   const Eigen::Vector3d x0(1, 2, 3), x1 = x0 + p0 + p1, x2 = x1 + p1 + p2;
@@ -163,8 +169,7 @@ struct BentChain {
   std::vector<ChainJoint> joints;
   BentChain()
   {
-    const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-    flow = ambient_flow(h, hr, z, z);
+    flow = shear_flow();
     const Eigen::Quaterniond q0(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 0.2, 0).normalized()));
     const Eigen::Quaterniond q1 = q0 * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
     const Eigen::Quaterniond q2 = q1 * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d(0, 1, 0.3).normalized()));
@@ -239,8 +244,7 @@ TEST(Cluster, JointAcrossAShearedBoundary)
 TEST(Cluster, LongChainMatchesTheChainSolve)
 {
   // 40 segments with implicit hinges: 234 joint rows in one chain
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   std::vector<ChainLink> links;
   std::vector<ClusterBody> bodies;
   Eigen::Quaterniond q(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 0.3, 0.2).normalized()));
@@ -343,6 +347,15 @@ TEST(Cluster, ImplicitNormalForce)
 }
 
 namespace {
+// the sparse path for every cluster, iterating on kept factors to 1e-12
+// however many iterations it takes (the default asks for wide panels)
+void iterate_on_kept_factors(ClusterSolver &solver)
+{
+  solver.schur_dense_max = 0;
+  solver.reuse_tolerance = 1e-12;
+  solver.reuse_break_even = 1e-6;
+}
+
 // five parallel 12-segment chains side by side, each segment touching its
 // neighbours in the next chain: 48 contacts with implicit normal and
 // friction rows; shift moves the bodies across the flow a little
@@ -378,8 +391,7 @@ struct ChainRaft {
 TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
 {
   // the same solve of a chain raft with S dense and sparse
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   const ChainRaft raft;
   const auto &bodies = raft.bodies;
   const auto &joints = raft.joints;
@@ -412,8 +424,7 @@ TEST(Cluster, KeptSparseAssemblyIsTheFreshOne)
   // it kept and its factor through the kept analysis: the same bits as a
   // fresh solver's, for the same configuration and for a moved one (the
   // same contacts, new values)
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   ClusterSolver kept;
   kept.schur_dense_max = 0;
   for (const double shift : {0.0, 0.0, 0.01}) {
@@ -438,12 +449,9 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
   // pass on the factor of the first solve (conjugate gradients to a relative
   // residual of 1e-12), the forces those of a new factorisation to that
   // tolerance times the condition of S (below 1e3 here)
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   ClusterSolver reuse;
-  reuse.schur_dense_max = 0;
-  reuse.reuse_tolerance = 1e-12;
-  reuse.reuse_break_even = 1e-6;    // any number of iterations pays (the default asks for wide panels)
+  iterate_on_kept_factors(reuse);
   for (const double shift : {0.0, 0.002, 0.004}) {
     const ChainRaft raft(shift);
     ClusterSolver fresh;
@@ -472,13 +480,10 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
 
 TEST(Cluster, KeptFactorOnlyForItsClusterWhileItPays)
 {
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   const ChainRaft a(0.0), b(0.003);
   ClusterSolver solver;
-  solver.schur_dense_max = 0;
-  solver.reuse_tolerance = 1e-12;
-  solver.reuse_break_even = 1e-6;
+  iterate_on_kept_factors(solver);
   ClusterResult r;
   auto reused = [&](const ChainRaft &raft, long long key) {
     solver.solve(flow, raft.bodies, raft.joints, raft.contacts, r, nullptr, key);
@@ -507,13 +512,10 @@ TEST(Cluster, KeptFactorOnlyForItsClusterWhileItPays)
 // (which factors are kept must not depend on how clusters fall on ranks)
 TEST(Cluster, EveryLargeClusterKeepsItsFactor)
 {
-  const double h[6] = {100, 100, 100, 0, 0, 0}, hr[6] = {0, 0, 0, 0, 100, 0}, z[3] = {0, 0, 0};
-  const AmbientFlow flow = ambient_flow(h, hr, z, z);
+  const AmbientFlow flow = shear_flow();
   const ChainRaft a(0.0), b(0.003);
   ClusterSolver solver;
-  solver.schur_dense_max = 0;
-  solver.reuse_tolerance = 1e-12;
-  solver.reuse_break_even = 1e-6;
+  iterate_on_kept_factors(solver);
   ClusterResult r;
   const int clusters = 9;
   for (int key = 1; key <= clusters; key++) {
