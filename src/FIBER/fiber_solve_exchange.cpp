@@ -623,19 +623,10 @@ void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
 
 int FiberSolveExchange::pack_reverse(int n, int first, double *buf)
 {
-  int m = 0;
-  for (int i = first; i < first + n; i++) {
-    for (int k = 0; k < 9; k++) buf[m++] = result[i][k];
-    for (int k = 0; k < 4; k++) buf[m++] = friction[i][k];
-  }
-  return m;
+  return FiberNumerics::pack_rows_with_values<9, 4>(n, first, result, friction, buf);
 }
 
 void FiberSolveExchange::unpack_reverse(int n, int *list, double *buf)
 {
-  int m = 0;
-  for (int i = 0; i < n; i++) {
-    for (int k = 0; k < 9; k++) result[list[i]][k] += buf[m++];
-    for (int k = 0; k < 4; k++) friction[list[i]][k] += buf[m++];
-  }
+  FiberNumerics::add_rows_with_values<9, 4>(n, list, result, friction, buf);
 }

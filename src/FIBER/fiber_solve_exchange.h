@@ -28,6 +28,7 @@
 
 #include "pointers.h"
 #include "fiber_contact_record.h"
+#include "fiber_ghost_message.h"
 #include "fiber_velocity_solve.h"
 
 #include <vector>
@@ -60,8 +61,9 @@ class FiberSolveExchange : protected Pointers {
 
   // communication through the owner fix: forward = force and torque before
   // a solve, or the projection of the owners to their ghosts after it;
-  // reverse = result and friction
-  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = 13;
+  // reverse = result and friction, of the ghosts that hold any
+  // (fiber_ghost_message.h)
+  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = FiberNumerics::message_width(9, 4);
   // after the owners applied result 6-8: ghosts move with their owners, so
   // that everything after the solve sees one configuration
   void project_ghosts();
