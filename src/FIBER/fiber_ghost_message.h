@@ -18,10 +18,12 @@ constexpr int message_width(int na, int nb) { return na + nb + 1; }
 // rows first .. first + n - 1 of a (NA values each) and b (NB each) into
 // buf: buf[0] = the number of rows listed, then per row its index (from 0)
 // and its values; or buf[0] = -1 and the values of all n rows. Returns the
-// length, at most 1 + (NA + NB) n (1 for n = 0)
+// length, at most 1 + (NA + NB) n; 0 for n = 0, the message the receiver
+// expects then (comm_style tiled sends it and receives at most 0 values)
 template <int NA, int NB>
 int pack_rows_with_values(int n, int first, double *const *a, double *const *b, double *buf)
 {
+  if (n == 0) return 0;
   constexpr int W = NA + NB;
   const int limit = (W * n) / (W + 1);    // the most rows of a list no longer than all rows
   int m = 1, listed = 0;

@@ -50,7 +50,7 @@ int round_trip(Rows &g, int first, int n, const std::vector<int> &list, Rows &o,
 {
   std::vector<double> buf(static_cast<size_t>(message_width(NA, NB)) * n + 1, 1e300);
   const int m = pack_rows_with_values<NA, NB>(n, first, g.pa.data(), g.pb.data(), buf.data());
-  EXPECT_LE(m, n > 0 ? message_width(NA, NB) * n : 1);
+  EXPECT_LE(m, message_width(NA, NB) * n);
   add_rows_with_values<NA, NB>(n, list.data(), o.pa.data(), o.pb.data(), buf.data());
   for (int i = 0; i < n; i++) {
     for (int k = 0; k < NA; k++) r.pa[list[i]][k] += g.pa[first + i][k];
@@ -106,7 +106,11 @@ TEST(GhostMessage, EmptyAndSingleRowSwaps)
   EXPECT_EQ(round_trip(g, 0, 1, list, o, r), 1);    // no values: just the count
   fill(g, 0, 1, [](int) { return true; });
   EXPECT_EQ(round_trip(g, 0, 1, list, o, r), 1 + NA + NB);    // one row: sent whole, within the width
-  // n = 0: no message is sent, and the owners are left alone whatever buf holds
+  // n = 0: an empty message (the receiver of the swap expects no values),
+  // and the owners are left alone whatever buf holds
+  double none[1] = {7.0};
+  EXPECT_EQ((pack_rows_with_values<NA, NB>(0, 0, g.pa.data(), g.pb.data(), none)), 0);
+  EXPECT_EQ(none[0], 7.0);
   const double junk[1] = {5.0};
   add_rows_with_values<NA, NB>(0, list.data(), o.pa.data(), o.pb.data(), junk);
   EXPECT_EQ(o.a, r.a);
