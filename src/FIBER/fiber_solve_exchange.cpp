@@ -66,12 +66,12 @@ void FiberSolveExchange::connect(FixFiberJoint *j, PairFiberFriction *p)
 void FiberSolveExchange::grow()
 {
   if (atom->nmax <= nmax) return;
-  memory->grow(result, atom->nmax, 9, "fiber/inertialess:result");
-  memory->grow(friction, atom->nmax, 4, "fiber/inertialess:friction");
+  memory->grow(result, atom->nmax, RESULT_WIDTH, "fiber/inertialess:result");
+  memory->grow(friction, atom->nmax, FRICTION_WIDTH, "fiber/inertialess:friction");
   memory->grow(ghost_dx, atom->nmax, 3, "fiber/inertialess:ghost_dx");
   for (int i = nmax; i < atom->nmax; i++) {
-    for (int k = 0; k < 9; k++) result[i][k] = 0.0;
-    for (int k = 0; k < 4; k++) friction[i][k] = 0.0;
+    for (int k = 0; k < RESULT_WIDTH; k++) result[i][k] = 0.0;
+    for (int k = 0; k < FRICTION_WIDTH; k++) friction[i][k] = 0.0;
   }
   nmax = atom->nmax;
 }
@@ -525,7 +525,7 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
   // intermediate images it passes on)
   const int nzero = comm->nprocs > 1 ? atom->nlocal + atom->nghost : atom->nlocal;
   for (int i = 0; i < nzero; i++)
-    for (int k = 0; k < 9; k++) result[i][k] = 0.0;
+    for (int k = 0; k < RESULT_WIDTH; k++) result[i][k] = 0.0;
 
   a = {atom->x, atom->f, atom->torque, AtomVecFiberSeg::quat_of(atom), AtomVecFiberSeg::rest_of(atom), atom->radius,
        AtomVecFiberSeg::halflen_of(atom), AtomVecFiberSeg::prev_of(atom), AtomVecFiberSeg::next_of(atom)};
@@ -623,10 +623,10 @@ void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
 
 int FiberSolveExchange::pack_reverse(int n, int first, double *buf)
 {
-  return FiberNumerics::pack_rows_with_values<9, 4>(n, first, result, friction, buf);
+  return FiberNumerics::pack_rows_with_values<RESULT_WIDTH, FRICTION_WIDTH>(n, first, result, friction, buf);
 }
 
 void FiberSolveExchange::unpack_reverse(int n, int *list, double *buf)
 {
-  FiberNumerics::add_rows_with_values<9, 4>(n, list, result, friction, buf);
+  FiberNumerics::add_rows_with_values<RESULT_WIDTH, FRICTION_WIDTH>(n, list, result, friction, buf);
 }

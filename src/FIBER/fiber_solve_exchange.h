@@ -63,7 +63,8 @@ class FiberSolveExchange : protected Pointers {
   // a solve, or the projection of the owners to their ghosts after it;
   // reverse = result and friction, of the ghosts that hold any
   // (fiber_ghost_message.h)
-  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = FiberNumerics::message_width(9, 4);
+  static constexpr int RESULT_WIDTH = 9, FRICTION_WIDTH = 4;    // values per atom of result and friction
+  static constexpr int COMM_FORWARD = 6, COMM_REVERSE = FiberNumerics::message_width(RESULT_WIDTH, FRICTION_WIDTH);
   // after the owners applied result 6-8: ghosts move with their owners, so
   // that everything after the solve sees one configuration
   void project_ghosts();
