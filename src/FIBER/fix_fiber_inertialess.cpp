@@ -43,7 +43,8 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     resolve_first(0), max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true),
     neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
-    substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0)
+    substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0), in_substep(false), defer_speed(false),
+    step_move(0.0)
 {
   set_up_steps[0] = set_up_steps[1] = -1;
   double eta0 = -1.0, reuse_tolerance = DEFAULT_REUSE_TOLERANCE;
@@ -378,13 +379,21 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
   }
   // a segment that would move (relative to the flow) by half the ghost
   // cutoff in one step leaves its joint partners and contacts behind: the
-  // step is unstable, stop with the reason rather than lose atoms
-  if (fastest >= 0 && !(std::sqrt(vmax2) * dtv < 0.5 * comm_cutoff)) {
+  // step is unstable, stop with the reason rather than lose atoms. With
+  // substep, velocities that a decision to sub-step can still discard (a
+  // whole step's solves; a sub-step's that can be taken again) are checked
+  // by that decision instead, which shortens the steps they move
+  const bool deferred = substep_efolds > 0.0 && (!in_substep || defer_speed);
+  step_move = deferred ? std::sqrt(vmax2) * dtv : 0.0;
+  if (!(step_move < HUGE_VAL)) step_move = HUGE_VAL;    // NaN: no sub-step is short enough
+  if (!deferred && fastest >= 0 && !(std::sqrt(vmax2) * dtv < 0.5 * comm_cutoff)) {
     error->one(FLERR, fmt::format("Fix fiber/inertialess: segment {} would move {:.4g} relative to the flow in one "
-                                  "step (velocity {:.4g}), more than half the ghost cutoff {:.4g}: the solve is "
+                                  "{} (velocity {:.4g}), more than half the ghost cutoff {:.4g}: the solve is "
                                   "unstable at timestep {:.4g} (stiff contacts, e.g. in a frictional floc?); reduce "
-                                  "the timestep (the gap change per step, f_{}[12], should stay below ~0.05 radius)",
-                                  atom->tag[fastest], std::sqrt(vmax2) * dtv, std::sqrt(vmax2), comm_cutoff, dtv, id));
+                                  "the timestep (the gap change per step, f_{}[12], should stay below ~0.05 radius){}",
+                                  atom->tag[fastest], std::sqrt(vmax2) * dtv, in_substep ? "sub-step" : "step",
+                                  std::sqrt(vmax2), comm_cutoff, dtv, id,
+                                  in_substep ? "" : " or take such steps in sub-steps (keyword substep)"));
   }
   if (project) exchange->project_ghosts();
   local_max[0] = std::sqrt(vmax2);
@@ -476,9 +485,11 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   }
   last_substeps = 1;
   if (substep_efolds > 0.0) {
-    const double efolds = global_efolds();
-    if (efolds > substep_efolds) {
-      substep(efolds);
+    double efolds, move;
+    start_estimates(efolds, move);
+    const double parts = speed_parts(move);
+    if (efolds > substep_efolds || parts > 1.0) {
+      substep(efolds, parts);
       check_reneighbor();
       return;
     }
@@ -493,15 +504,21 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     // keyword drift (heun keeps them closed to second order only: a segment
     // whose rotation rate changes by dw within the step misses its joint by
     // ~ l dt^2 |w| |dw|): the step is then taken in sub-steps of h, the
-    // drift falling as h^2 (or faster)
+    // drift falling as h^2 (or faster); and the predictor's segments can
+    // move too fast for a whole step (a release within the step, or the
+    // predictor ended in an overlap): it is then taken in sub-steps short
+    // enough (speed_parts)
     if (substep_efolds > 0.0) {
-      const double late = late_estimates();
-      const double parts = drift_bound > 0.0 && drift_global > drift_bound
+      double move;
+      const double late = late_estimates(move);
+      const double drift_parts = drift_bound > 0.0 && drift_global > drift_bound
           ? std::ceil(std::sqrt(drift_global / drift_bound)) : 1.0;
-      if (late > substep_efolds || parts > 1.0) {
+      const double fast_parts = speed_parts(move);
+      if (late > substep_efolds || fast_parts > 1.0 || drift_parts > 1.0) {
         restore_start(0.0);
-        if (late > substep_efolds) substep_late++;
-        substep(late, parts, !(late > substep_efolds));
+        const bool faster = late > substep_efolds || fast_parts > 1.0;
+        if (faster) substep_late++;
+        substep(late, std::max(drift_parts, fast_parts), !faster);
       }
     }
     check_reneighbor();

@@ -152,11 +152,20 @@ class FixFiberInertialess : public Fix {
   // one measured
   double drift_global, drift_bound;
   bigint substep_drift;
+  // with substep, the velocities of a solve outside the sub-steps (a whole
+  // step's predictor, the end of a step) may be replaced by sub-steps before
+  // they move anything: their speed is not checked at once but by the next
+  // decision to sub-step (over all ranks), which takes sub-steps short enough
+  bool in_substep;     // solving within substep()
+  bool defer_speed;    // ...in a sub-step that can still be taken again (fix_fiber_inertialess_substep.cpp)
+  double step_move;    // this rank's largest move relative to the flow in dtv, from the last such solve
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
   double local_efolds() const;
   double global_efolds() const;
   double local_drift();
-  double late_estimates();
+  double late_estimates(double &move);
+  void start_estimates(double &efolds, double &move) const;
+  double speed_parts(double move) const;
   void substep(double efolds, double min_parts = 1.0, bool for_drift = false);
   void restore_start(double frac);
   void substep_forces();

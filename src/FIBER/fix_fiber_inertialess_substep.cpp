@@ -93,17 +93,53 @@ double FixFiberInertialess::local_drift()
   return joint->local_max_gap();
 }
 
-/* after a whole heun step or a sub-step: the e-folds of its last solve
-   (global_efolds) and, into drift_global, the largest joint gap it left
-   (local_drift), in one reduction */
+/* at a step's start: the e-folds of the last solve (global_efolds) and the
+   largest move relative to the flow that its velocities would make in the
+   whole step (step_move), in one reduction */
 
-double FixFiberInertialess::late_estimates()
+void FixFiberInertialess::start_estimates(double &efolds, double &move) const
 {
-  const double mine[2] = {local_efolds(), local_drift()};
+  const double mine[2] = {local_efolds(), step_move};
   double all[2];
   MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  efolds = all[0];
+  move = all[1];
+}
+
+/* after a whole heun step or a sub-step: the e-folds of its last solve, its
+   predictor's (global_efolds), into move the largest move relative to the
+   flow that the predictor's velocities would make in the (sub-)step
+   (step_move), and, into drift_global, the largest joint gap it left
+   (local_drift), in one reduction */
+
+double FixFiberInertialess::late_estimates(double &move)
+{
+  const double mine[3] = {local_efolds(), local_drift(), step_move};
+  double all[3];
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_MAX, world);
   drift_global = all[1];
+  move = all[2];
   return all[0];
+}
+
+/* the sub-steps a step needs so that its velocities, which would move a
+   segment by move relative to the flow in the whole step, move it by at
+   most a quarter of the ghost cutoff in each (half of it is where a step
+   leaves joint partners and contacts behind); a step that would need more
+   than MAX_SUBSTEPS for that is unstable, not stiff */
+
+double FixFiberInertialess::speed_parts(double move) const
+{
+  const double bound = 0.25 * comm_cutoff;
+  if (!(move > bound)) return 1.0;
+  const double parts = std::ceil(move / bound);
+  if (!(parts <= MAX_SUBSTEPS))
+    error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} would move a segment by {:.4g} relative to the "
+                                  "flow, more than {} sub-steps of a quarter of the ghost cutoff {:.4g} each: the "
+                                  "solve is unstable at timestep {:.4g}; reduce the timestep (the gap change per "
+                                  "step, f_{}[12], should stay below ~0.05 radius)",
+                                  update->ntimestep, move, MAX_SUBSTEPS, comm_cutoff, update->dt, id));
+  return parts;
 }
 
 /* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its
@@ -120,15 +156,32 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
   double rate = efolds / dt;    // e-folds per unit time of the latest solve
   double t = 0.0;               // fraction of the step done
   int m = 0;
-  // sub-steps still to take: the plan of the step's start, shortened (never
-  // lengthened) by a later solve that finds the contacts moving faster. A
-  // sub-step's solve can find them slower than the whole step's solve did
-  // (the implicit normal rows of a long step overshoot): the plan still
-  // holds, so that an event that starts within the step is resolved
+  // sub-steps still to take: the plan of the step's start, shortened by a
+  // later solve that finds the contacts moving faster. A sub-step's solve can
+  // find them slower than the plan (the implicit normal rows of a long step
+  // overshoot; heun's predictor that sent the step here found an overlap its
+  // own overshoot made; a release is over). With heun a sub-step may then be
+  // up to twice the last one (never the step's last), and it stands only if
+  // its solves (at its start, its predictor, and the next sub-step's start,
+  // at its end) find no contact above e e-folds and no segment moving more
+  // than a quarter of the ghost cutoff; else it is taken again in the plan's
+  // parts. So an event that starts within the step is still resolved, and
+  // the plan of an overshooting solve costs ~log2 of its parts. Any heun
+  // sub-step whose predictor, or whose end (the next sub-step's solve),
+  // moves a segment that fast (it ended in an overlap) is taken again in
+  // half its length
   double planned = min_parts;
+  double h_last = 0.0;    // the last sub-step taken
+  struct {
+    bool judge = false;      // taken, not yet judged by the solve at its end
+    bool relaxed = false;    // it was longer than its plan
+    double t = 0.0, plan = 1.0, parts = 1.0, rate = 0.0;    // its start, planned and taken parts, start's rate
+  } last;
   bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
   bool redone = for_drift;    // the step, or a sub-step, was taken again for its joints' drift
   bool retaking = false;      // the sub-step now taken is such a second try
+  const double move_bound = 0.25 * comm_cutoff;
+  in_substep = true;
   while (t < 1.0) {
     if (++m > MAX_SUBSTEPS)
       error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} would need more than {} sub-steps to keep the "
@@ -140,30 +193,80 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
                                             "skin (neighbor command) or reduce the timestep"
                                           : "reduce the timestep"));
     const double left = (1.0 - t) * dt;
-    const double parts = std::max({1.0, planned, std::ceil(rate * left / substep_efolds)});
+    const double need = std::max(1.0, std::ceil(rate * left / substep_efolds));
+    const double plan = std::max(planned, need);
+    double parts = plan;
+    if (scheme == HEUN && h_last > 0.0 && !retaking && plan > need)
+      parts = std::min(plan, std::max({need, 2.0, std::ceil(left / (2.0 * h_last))}));
+    const bool relaxed = parts < plan;
     planned = parts - 1.0;
     const double h = left / parts;
     dtv = h;
     pair->set_step(h);
+    defer_speed = relaxed || last.judge;
     substep_forces();
     solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, true, false);
-    rate = global_efolds() / h;
+    double start_efolds, move = 0.0;
+    if (defer_speed) start_estimates(start_efolds, move);
+    else start_efolds = global_efolds();
+    const bool fast = move > move_bound, too_fast = fast || start_efolds > substep_efolds;
+    if (last.judge && (fast || (last.relaxed && too_fast))) {
+      // the last sub-step ended too fast: again from its start (which
+      // heun_step kept), in its planned parts if it was longer than them,
+      // else in twice its parts
+      restore_start(last.t);
+      t = last.t;
+      planned = last.relaxed ? last.plan : 2.0 * last.parts;
+      rate = last.rate;
+      retaking = true;
+      last.judge = false;
+      continue;
+    }
+    last.judge = false;
+    if (relaxed && too_fast) {
+      planned = plan;    // too long already at its start: the plan, from here
+      rate = start_efolds / h;
+      retaking = true;
+      continue;
+    }
+    rate = start_efolds / h;
     const double t_end = parts > 1.0 ? t + h / dt : 1.0;
+    defer_speed = scheme == HEUN;    // the predictor's speed: checked below
     if (scheme == HEUN) heun_step(t_end);
     else euler_step(t_end);
-    if (drift_bound > 0.0 && scheme == HEUN) {
+    defer_speed = false;
+    if (scheme == HEUN) {
+      const double late = late_estimates(move);
+      if (relaxed && (late > substep_efolds || move > move_bound)) {
+        restore_start(t);    // its predictor found it too long: the plan, from its start
+        planned = plan;
+        retaking = true;
+        continue;
+      }
+      if (move > move_bound) {
+        restore_start(t);    // its predictor ended in an overlap: half as long
+        planned = 2.0 * parts;
+        retaking = true;
+        continue;
+      }
       // a sub-step that left a joint open by more than the bound is taken
       // again (once) from its start, which heun_step kept, in
       // ceil(sqrt(gap/d)) parts
-      late_estimates();
-      if (drift_global > drift_bound && !retaking) {
+      if (drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
         restore_start(t);
         planned = std::ceil(std::sqrt(drift_global / drift_bound)) * parts;
         redone = retaking = true;
         continue;
       }
     }
+    last.judge = scheme == HEUN && t_end < 1.0;
+    last.relaxed = relaxed;
+    last.t = t;
+    last.plan = plan;
+    last.parts = parts;
+    last.rate = rate;
     retaking = false;
+    h_last = h;
     t = t_end;
     // the lists are rebuilt between steps only: past LAMMPS's half-skin
     // bound, a pair that came from beyond the skin could be missing from
@@ -178,6 +281,7 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
                                           id, update->ntimestep, id));
     }
   }
+  in_substep = false;
   pair->set_step(0.0);
   dtv = dt;
   last_substeps = m;
@@ -279,3 +383,4 @@ void FixFiberInertialess::euler_step(double t_end)
   }
   set_box(t_end);
 }
+

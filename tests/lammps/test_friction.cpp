@@ -576,6 +576,66 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
   EXPECT_LT(e_sub, 0.5 * e_coarse);
 }
 
+TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
+{
+  // Two parallel rods (one segment each, b = 0.1, along the vorticity axis)
+  // sheared into each other with a stiff law (a = 200/b) at dt 0.25, from
+  // five offsets along x: the gap closes by up to 0.3 b per step, so a step
+  // can carry the pair into overlap, where a solve finds the contact far too
+  // fast for the step. Before, such a solve's plan of sub-steps was kept
+  // (never lengthened): at offset 0.63 the run ended with "would need more
+  // than 1000 sub-steps", although the sub-steps' own solves found the
+  // contact slow. Now a plan relaxes (a sub-step up to twice the last,
+  // judged by its solves and the next one's, taken again if too long) and a
+  // solve's speed is checked by the decision to sub-step. Measured: every
+  // offset runs through, 0-2 steps sub-stepped, at most 153 sub-steps in a
+  // step (offset 0.63, where a sub-step that ended in the overlap is taken
+  // again), z of the rods within 4.4e-3 of a dt 0.0005 reference (the
+  // collision moves each rod by ~0.02: without it, or with the rods passing
+  // through each other, z would be off by >= 0.02); b/10 is asked. (Whole
+  // steps at dt 0.25 end at offset 0.63 with "segment 1 would move": a
+  // whole step ends in an overlap there. Offsets 0.55 and 0.59 at dt 0.2
+  // still end with an ERROR in every mode: there heun's corrector, whose
+  // state no solve checks before the step is done, ends a whole step in the
+  // overlap.)
+  const double b = 0.1, dz = 1.5 * b;
+  const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
+  struct Run {
+    double z1 = 0, z2 = 0, substepped = 0, most_substeps = 0;
+  };
+  const auto run = [&](double dx, double dt, const std::string &substep) {
+    write_data(tmp("overshoot.data"), 30.0,
+               {{1, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0 + dx, 15, 15 - 0.5 * dz},
+                {2, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0, 15, 15 + 0.5 * dz}});
+    Lammps L;
+    L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("overshoot.data") +
+           "\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
+           "pair_coeff * * scaled 900 200 20\ntimestep " + std::to_string(dt) +
+           "\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0" + substep);
+    Run r;
+    const int n = static_cast<int>(std::lround(8.0 / dt));
+    if (substep.empty()) L.cmd("run " + std::to_string(n));
+    for (int k = 0; !substep.empty() && k < n; k++) {    // per step: the sub-steps of each
+      L.cmd(k == 0 ? "run 1" : "run 1 pre no post no");
+      const double m = output(L.fix("move"), FixFiberInertialess::SUBSTEPS);
+      r.most_substeps = std::max(r.most_substeps, m);
+      if (m > 1.0) r.substepped++;
+    }
+    r.z1 = L.lmp->atom->x[L.local(1)][2];
+    r.z2 = L.lmp->atom->x[L.local(2)][2];
+    return r;
+  };
+  for (const double dx : {0.57, 0.59, 0.61, 0.63, 0.65}) {
+    const Run ref = run(dx, 0.0005, ""), sub = run(dx, 0.25, " substep 2");
+    const double e = std::max(std::fabs(sub.z1 - ref.z1), std::fabs(sub.z2 - ref.z2));
+    std::printf("[ overshoot ] offset %.2f: z of the rods %.5f %.5f (reference), substep 2 at dt 0.25 off by %.3e "
+                "(%g steps sub-stepped, at most %g sub-steps)\n", dx, ref.z1, ref.z2, e, sub.substepped,
+                sub.most_substeps);
+    EXPECT_LT(ref.z1, 15.0 - 0.5 * dz - 0.015);    // the collision pushes the rods apart
+    EXPECT_LT(e, 0.1 * b);
+  }
+}
+
 TEST(Friction, DriftBoundTakesHeunStepsAgainInSubsteps)
 {
   // A straight 5-segment fiber released towards a bent rest shape (theta_eq
