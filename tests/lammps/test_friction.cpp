@@ -593,11 +593,10 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
   // again), z of the rods within 4.4e-3 of a dt 0.0005 reference (the
   // collision moves each rod by ~0.02: without it, or with the rods passing
   // through each other, z would be off by >= 0.02); b/10 is asked. (Whole
-  // steps at dt 0.25 end at offset 0.63 with "segment 1 would move": a
-  // whole step ends in an overlap there. Offsets 0.55 and 0.59 at dt 0.2
-  // still end with an ERROR in every mode: there heun's corrector, whose
-  // state no solve checks before the step is done, ends a whole step in the
-  // overlap.)
+  // steps at dt 0.25 end at offset 0.63 with an ERROR ("would move"): a
+  // whole step ends in an overlap there. Of 18 runs at dt 0.2-0.3 two still
+  // end with an ERROR, where the last sub-step of a step ends in the
+  // overlap: no solve judges it before the step is done.)
   const double b = 0.1, dz = 1.5 * b;
   const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
   struct Run {
