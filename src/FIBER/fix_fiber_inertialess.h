@@ -165,6 +165,7 @@ class FixFiberInertialess : public Fix {
   double local_drift();
   double late_estimates(double &move);
   void start_estimates(double &efolds, double &move) const;
+  double move_bound() const;    // a quarter of the ghost cutoff: the most a (sub-)step may move a segment
   double speed_parts(double move) const;
   void substep(double efolds, double min_parts = 1.0, bool for_drift = false);
   void restore_start(double frac);

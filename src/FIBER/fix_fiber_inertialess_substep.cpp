@@ -128,9 +128,14 @@ double FixFiberInertialess::late_estimates(double &move)
    leaves joint partners and contacts behind); a step that would need more
    than MAX_SUBSTEPS for that is unstable, not stiff */
 
+double FixFiberInertialess::move_bound() const
+{
+  return 0.25 * comm_cutoff;
+}
+
 double FixFiberInertialess::speed_parts(double move) const
 {
-  const double bound = 0.25 * comm_cutoff;
+  const double bound = move_bound();
   if (!(move > bound)) return 1.0;
   const double parts = std::ceil(move / bound);
   if (!(parts <= MAX_SUBSTEPS))
@@ -171,16 +176,16 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
   // moves a segment that fast (it ended in an overlap) is taken again in
   // half its length
   double planned = min_parts;
-  double h_last = 0.0;    // the last sub-step taken
-  struct {
-    bool judge = false;      // taken, not yet judged by the solve at its end
+  struct {                   // the last sub-step taken
+    bool judge = false;      // not yet judged by the solve at its end
     bool relaxed = false;    // it was longer than its plan
-    double t = 0.0, plan = 1.0, parts = 1.0, rate = 0.0;    // its start, planned and taken parts, start's rate
+    double t = 0.0, h = 0.0, rate = 0.0;    // its start, length, start's rate
+    double plan = 1.0, parts = 1.0;         // its planned and taken parts
   } last;
   bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
   bool redone = for_drift;    // the step, or a sub-step, was taken again for its joints' drift
   bool retaking = false;      // the sub-step now taken is such a second try
-  const double move_bound = 0.25 * comm_cutoff;
+  const double bound = move_bound();
   in_substep = true;
   while (t < 1.0) {
     if (++m > MAX_SUBSTEPS)
@@ -196,8 +201,8 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     const double need = std::max(1.0, std::ceil(rate * left / substep_efolds));
     const double plan = std::max(planned, need);
     double parts = plan;
-    if (scheme == HEUN && h_last > 0.0 && !retaking && plan > need)
-      parts = std::min(plan, std::max({need, 2.0, std::ceil(left / (2.0 * h_last))}));
+    if (scheme == HEUN && last.h > 0.0 && !retaking && plan > need)
+      parts = std::min(plan, std::max({need, 2.0, std::ceil(left / (2.0 * last.h))}));
     const bool relaxed = parts < plan;
     planned = parts - 1.0;
     const double h = left / parts;
@@ -206,10 +211,9 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     defer_speed = relaxed || last.judge;
     substep_forces();
     solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, true, false);
-    double start_efolds, move = 0.0;
-    if (defer_speed) start_estimates(start_efolds, move);
-    else start_efolds = global_efolds();
-    const bool fast = move > move_bound, too_fast = fast || start_efolds > substep_efolds;
+    double start_efolds, move;    // move: 0 unless defer_speed
+    start_estimates(start_efolds, move);
+    const bool fast = move > bound, too_fast = fast || start_efolds > substep_efolds;
     if (last.judge && (fast || (last.relaxed && too_fast))) {
       // the last sub-step ended too fast: again from its start (which
       // heun_step kept), in its planned parts if it was longer than them,
@@ -237,15 +241,11 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     defer_speed = false;
     if (scheme == HEUN) {
       const double late = late_estimates(move);
-      if (relaxed && (late > substep_efolds || move > move_bound)) {
-        restore_start(t);    // its predictor found it too long: the plan, from its start
-        planned = plan;
-        retaking = true;
-        continue;
-      }
-      if (move > move_bound) {
-        restore_start(t);    // its predictor ended in an overlap: half as long
-        planned = 2.0 * parts;
+      if ((relaxed && late > substep_efolds) || move > bound) {
+        // its predictor found it too long (again from its start, in the
+        // plan's parts) or ended in an overlap (in twice its parts)
+        restore_start(t);
+        planned = relaxed ? plan : 2.0 * parts;
         retaking = true;
         continue;
       }
@@ -262,11 +262,11 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     last.judge = scheme == HEUN && t_end < 1.0;
     last.relaxed = relaxed;
     last.t = t;
+    last.h = h;
     last.plan = plan;
     last.parts = parts;
     last.rate = rate;
     retaking = false;
-    h_last = h;
     t = t_end;
     // the lists are rebuilt between steps only: past LAMMPS's half-skin
     // bound, a pair that came from beyond the skin could be missing from
@@ -383,4 +383,3 @@ void FixFiberInertialess::euler_step(double t_end)
   }
   set_box(t_end);
 }
-
