@@ -44,7 +44,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0), in_substep(false), defer_speed(false),
-    step_move(0.0)
+    step_move(0.0), whole_step(-1), whole_efolds(0.0), in_final(false)
 {
   set_up_steps[0] = set_up_steps[1] = -1;
   double eta0 = -1.0, reuse_tolerance = DEFAULT_REUSE_TOLERANCE;
@@ -315,6 +315,7 @@ AmbientFlow FixFiberInertialess::current_flow() const
 
 void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool project, bool shift_history)
 {
+  kept.step = -1;    // new velocities: their estimates not reduced yet
   const AmbientFlow flow = current_flow();
   solve.dt = dtv;
   // atoms change ranks only when the lists are rebuilt: then every rank
@@ -484,9 +485,10 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     resolve_first = 0;
   }
   last_substeps = 1;
+  whole_step = -1;
+  double efolds = kept.efolds, move = kept.move;    // of the step's start (substep)
   if (substep_efolds > 0.0) {
-    double efolds, move;
-    start_estimates(efolds, move);
+    if (kept.step != update->ntimestep - 1) start_estimates(efolds, move);
     const double parts = speed_parts(move);
     if (efolds > substep_efolds || parts > 1.0) {
       substep(efolds, parts);
@@ -509,7 +511,6 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     // predictor ended in an overlap): it is then taken in sub-steps short
     // enough (speed_parts)
     if (substep_efolds > 0.0) {
-      double move;
       const double late = late_estimates(move);
       const double drift_parts = drift_bound > 0.0 && drift_global > drift_bound
           ? std::ceil(std::sqrt(drift_global / drift_bound)) : 1.0;
@@ -519,6 +520,9 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
         const bool faster = late > substep_efolds || fast_parts > 1.0;
         if (faster) substep_late++;
         substep(late, std::max(drift_parts, fast_parts), !faster);
+      } else {
+        whole_step = update->ntimestep;
+        whole_efolds = efolds;
       }
     }
     check_reneighbor();
@@ -702,6 +706,7 @@ void FixFiberInertialess::final_integrate()
 {
   const double t0 = MPI_Wtime();
   solve_velocities(VelocitySolve::Stage::Full, true, true);
+  if (substep_efolds > 0.0) judge_step_end();
   t_fix += MPI_Wtime() - t0;
 }
 

@@ -160,6 +160,28 @@ class FixFiberInertialess : public Fix {
   bool defer_speed;    // ...in a sub-step that can still be taken again (fix_fiber_inertialess_substep.cpp)
   double step_move;    // this rank's largest move relative to the flow in dtv, from the last such solve
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
+  // the end of a heun step is judged by the solve at its end, which
+  // final_integrate makes: a whole step (whole_step: that step, its start
+  // kept) or a sub-stepped step's last sub-step (last_step) whose end moves
+  // a segment too fast ended in an overlap and is taken again from its
+  // start, unless the lists were rebuilt in between; where a rebuild is due
+  // the sub-step loop judges its last sub-step itself (end_too_fast), and so
+  // does every loop run from final_integrate (in_final). That solve's
+  // start_estimates are the next step's (no solve in between: kept.step)
+  bigint whole_step;
+  double whole_efolds;    // e-folds of its start's solve
+  struct {
+    bigint step = -1;
+    double t = 0.0, h = 0.0, efolds = 0.0, parts = 1.0;    // its start, length, start's e-folds, parts
+  } last_step;
+  struct {
+    bigint step = -1;
+    double efolds = 0.0, move = 0.0;
+  } kept;
+  bool in_final;
+  bool end_too_fast(double h);
+  bool rebuild_due();
+  void judge_step_end();
   double local_efolds() const;
   double global_efolds() const;
   double local_drift();
@@ -167,7 +189,7 @@ class FixFiberInertialess : public Fix {
   void start_estimates(double &efolds, double &move) const;
   double move_bound() const;    // a quarter of the ghost cutoff: the most a (sub-)step may move a segment
   double speed_parts(double move) const;
-  void substep(double efolds, double min_parts = 1.0, bool for_drift = false);
+  void substep(double efolds, double min_parts = 1.0, bool for_drift = false, double t0 = 0.0);
   void restore_start(double frac);
   void substep_forces();
   void check_substep_forces();

@@ -26,6 +26,8 @@
 #include "fix.h"
 #include "fix_fiber_joint.h"
 #include "modify.h"
+#include "neighbor.h"
+#include "output.h"
 #include "pair_fiber_friction.h"
 #include "update.h"
 
@@ -149,17 +151,23 @@ double FixFiberInertialess::speed_parts(double move) const
 
 /* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its
    start; min_parts: at least that many; for_drift: the whole step is taken
-   again for the gap it left at its joints (keyword drift) */
+   again for the gap it left at its joints (keyword drift). t0 > 0: the rest
+   of the step from its fraction t0 (the start of its last sub-step, which
+   final_integrate found too long), the step's box kept */
 
-void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drift)
+void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drift, double t0)
 {
   const double dt = update->dt;
-  box_state(box_start);
-  advance_box();
-  box_state(box_end);
-  set_box(0.0);
+  if (t0 > 0.0) {
+    restore_start(t0);
+  } else {
+    box_state(box_start);
+    advance_box();
+    box_state(box_end);
+    set_box(0.0);
+  }
   double rate = efolds / dt;    // e-folds per unit time of the latest solve
-  double t = 0.0;               // fraction of the step done
+  double t = t0;                // fraction of the step done
   int m = 0;
   // sub-steps still to take: the plan of the step's start, shortened by a
   // later solve that finds the contacts moving faster. A sub-step's solve can
@@ -259,6 +267,24 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
         continue;
       }
     }
+    // the step's last heun sub-step is judged by the solve at the step's
+    // end: if that moves a segment more than a quarter of the ghost cutoff
+    // in the sub-step's length, the sub-step ended in an overlap and is
+    // taken again in twice its parts. final_integrate's solve judges it
+    // (no cost) unless the lists are rebuilt before it (then atoms can
+    // change ranks and start no longer holds them): then a solve here does
+    if (scheme == HEUN && t_end >= 1.0) {
+      if (in_final || rebuild_due()) {
+        if (end_too_fast(h)) {
+          restore_start(t);
+          planned = 2.0 * parts;
+          retaking = true;
+          continue;
+        }
+      } else {
+        last_step = {update->ntimestep, t, h, rate * dt, parts};
+      }
+    }
     last.judge = scheme == HEUN && t_end < 1.0;
     last.relaxed = relaxed;
     last.t = t;
@@ -284,9 +310,88 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
   in_substep = false;
   pair->set_step(0.0);
   dtv = dt;
-  last_substeps = m;
-  substepped++;
+  if (t0 > 0.0) {
+    last_substeps += m - 1;    // the sub-step from t0 taken again in m
+  } else {
+    last_substeps = m;
+    substepped++;
+  }
   if (redone) substep_drift++;
+}
+
+/* will the lists be rebuilt before this step's force evaluation? What
+   Neighbor::decide can ask for it with (reneighbor flow: LAMMPS's own
+   distance check is off): a restart file at this step, a fix that asks for
+   this step (fix deform's box flips), a flip that check_reneighbor brings
+   forward to this step, the lists' bound as check_reneighbor tests it after
+   the sub-steps. With LAMMPS's own check, assume they will */
+
+bool FixFiberInertialess::rebuild_due()
+{
+  const bigint n = update->ntimestep;
+  if (!neigh_flow || !lamda0) return true;
+  if (output->restart_flag && output->next_restart == n) return true;
+  for (int j = 0; j < modify->nfix; j++)
+    if (modify->fix[j]->force_reneighbor && modify->fix[j]->next_reneighbor == n) return true;
+  if (deform && deform->next_reneighbor == n + 1) return true;
+  return lists_outdated();
+}
+
+/* final_integrate's judge of a heun step's end, with the velocities just
+   solved there: a whole step (whole_step) or a sub-stepped step's last
+   sub-step (last_step) whose end would move a segment by more than a
+   quarter of the ghost cutoff in its length ended in an overlap (a whole
+   step's start and predictor were slow) and is taken again from its start,
+   a whole step in two sub-steps (planned from its start's rate), a sub-step
+   in twice its parts, each judged in turn; unless the lists were rebuilt
+   since its start (atoms may have changed ranks and indices, so start no
+   longer holds them: the next step is sub-stepped for that speed instead).
+   The reduction is the next step's start_estimates, kept for it */
+
+void FixFiberInertialess::judge_step_end()
+{
+  const bigint n = update->ntimestep;
+  const bool whole = whole_step == n;
+  if (!whole && last_step.step != n) return;
+  start_estimates(kept.efolds, kept.move);
+  kept.step = n;
+  const double length = whole ? 1.0 : last_step.h / update->dt;    // of the judged (sub-)step
+  if (!(kept.move * length > move_bound()) || neighbor->ago == 0) return;
+  in_final = true;
+  if (whole) {
+    restore_start(0.0);
+    substep_late++;
+    substep(whole_efolds, 2.0);
+  } else {
+    substep(last_step.efolds, 2.0 * last_step.parts, false, last_step.t);
+  }
+  in_final = false;
+  solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, true, true);    // its forces from the judge
+  // the lists were checked against the step's first end
+  if (neigh_flow && lamda0 && lists_outdated()) next_reneighbor = n + 1;
+}
+
+/* the judge of a step's last sub-step h where the lists are due to be
+   rebuilt before final_integrate: the forces and a solve at the step's end
+   as final_integrate will make them (the whole step's dt for the implicit
+   normal rows), but without closing the joints, so that the step goes on
+   as without the judge when it stands; true if its velocities would move a
+   segment by more than a quarter of the ghost cutoff in h. (Keeping this
+   solve for final_integrate, projected, would leave the next step the
+   forces of the projected positions, which its predictor then finds
+   changed: 20 % more steps sub-stepped in the Fig. 9 floc, bench/README) */
+
+bool FixFiberInertialess::end_too_fast(double h)
+{
+  dtv = update->dt;
+  pair->set_step(0.0);
+  defer_speed = true;
+  substep_forces();
+  solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, false, false);
+  defer_speed = false;
+  double efolds, move;
+  start_estimates(efolds, move);
+  return move * (h / update->dt) > move_bound();
 }
 
 /* back to the start of the last heun (sub-)step, the state heun_step kept,

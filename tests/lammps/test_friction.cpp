@@ -594,27 +594,48 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
   // collision moves each rod by ~0.02: without it, or with the rods passing
   // through each other, z would be off by >= 0.02); b/10 is asked. (Whole
   // steps at dt 0.25 end at offset 0.63 with an ERROR ("would move"): a
-  // whole step ends in an overlap there. Of 18 runs at dt 0.2-0.3 two still
-  // end with an ERROR, where the last sub-step of a step ends in the
-  // overlap: no solve judges it before the step is done.)
+  // whole step ends in an overlap there.) Two harder runs ended with that
+  // ERROR until the end of a step was judged too: at offset 0.55, dt 0.25,
+  // the last of a step's sub-steps ended in the overlap (now taken again in
+  // halves), at 0.65, dt 0.2, a whole step whose start and predictor were
+  // slow (now taken again in sub-steps); and at 0.65, dt 0.2, in a box ten
+  // times as long in x (no box flips, so no list rebuild at that step) the
+  // last sub-step, judged by the step's own solve after LAMMPS's force
+  // evaluation (taken again from there; 7.5e-3 off). The events depend on round-off:
+  // they happen in one run of the whole 8 strain units from the data below,
+  // written with the shortest decimal numbers of the state (run step by step,
+  // or from the numbers computed here, which differ in the 16th digit, the
+  // two trajectories miss them). z is then off by 7.3e-3 and 4.6e-3 (1.4e-2
+  // and 1.5e-2 on the other trajectories); for them the test asks that they
+  // run through and that the collision is resolved, the error below the
+  // collision's displacement of the rods (0.027: rods that passed through
+  // each other would end at least that far off).
   const double b = 0.1, dz = 1.5 * b;
   const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
   struct Run {
     double z1 = 0, z2 = 0, substepped = 0, most_substeps = 0;
   };
-  const auto run = [&](double dx, double dt, const std::string &substep) {
-    write_data(tmp("overshoot.data"), 30.0,
-               {{1, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0 + dx, 15, 15 - 0.5 * dz},
-                {2, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0, 15, 15 + 0.5 * dz}});
+  const auto run = [&](double dx, double dt, const std::string &substep, bool shortest = false,
+                       bool long_x = false) {
+    if (shortest)    // the same state, its numbers as their shortest decimals
+      write_data(tmp("overshoot.data"), 30.0,
+                 {{1, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0 + dx, 15, 14.925},
+                  {2, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0, 15, 15.075}});
+    else
+      write_data(tmp("overshoot.data"), 30.0,
+                 {{1, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0 + dx, 15, 15 - 0.5 * dz},
+                  {2, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0, 15, 15 + 0.5 * dz}});
     Lammps L;
     L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("overshoot.data") +
+           (long_x ? "\nchange_box all x final 0 300" : "") +
            "\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
            "pair_coeff * * scaled 900 200 20\ntimestep " + std::to_string(dt) +
            "\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0" + substep);
     Run r;
     const int n = static_cast<int>(std::lround(8.0 / dt));
-    if (substep.empty()) L.cmd("run " + std::to_string(n));
-    for (int k = 0; !substep.empty() && k < n; k++) {    // per step: the sub-steps of each
+    if (substep.empty() || shortest) L.cmd("run " + std::to_string(n));
+    if (shortest) r.substepped = output(L.fix("move"), FixFiberInertialess::SUBSTEPPED);
+    for (int k = 0; !substep.empty() && !shortest && k < n; k++) {    // per step: the sub-steps of each
       L.cmd(k == 0 ? "run 1" : "run 1 pre no post no");
       const double m = output(L.fix("move"), FixFiberInertialess::SUBSTEPS);
       r.most_substeps = std::max(r.most_substeps, m);
@@ -624,14 +645,22 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
     r.z2 = L.lmp->atom->x[L.local(2)][2];
     return r;
   };
-  for (const double dx : {0.57, 0.59, 0.61, 0.63, 0.65}) {
-    const Run ref = run(dx, 0.0005, ""), sub = run(dx, 0.25, " substep 2");
+  struct Case {
+    double dx, dt;
+    bool hard, long_x;
+  };
+  for (const Case &c : {Case{0.57, 0.25, false, false}, Case{0.59, 0.25, false, false},
+                        Case{0.61, 0.25, false, false}, Case{0.63, 0.25, false, false},
+                        Case{0.65, 0.25, false, false}, Case{0.55, 0.25, true, false}, Case{0.65, 0.2, true, false},
+                        Case{0.65, 0.2, true, true}}) {
+    const Run ref = run(c.dx, 0.0005, "", false, c.long_x), sub = run(c.dx, c.dt, " substep 2", c.hard, c.long_x);
     const double e = std::max(std::fabs(sub.z1 - ref.z1), std::fabs(sub.z2 - ref.z2));
-    std::printf("[ overshoot ] offset %.2f: z of the rods %.5f %.5f (reference), substep 2 at dt 0.25 off by %.3e "
-                "(%g steps sub-stepped, at most %g sub-steps)\n", dx, ref.z1, ref.z2, e, sub.substepped,
-                sub.most_substeps);
-    EXPECT_LT(ref.z1, 15.0 - 0.5 * dz - 0.015);    // the collision pushes the rods apart
-    EXPECT_LT(e, 0.1 * b);
+    const double pushed = 15.0 - 0.5 * dz - ref.z1;    // the collision's displacement of each rod
+    std::printf("[ overshoot ] offset %.2f%s: z of the rods %.5f %.5f (reference), substep 2 at dt %g off by %.3e "
+                "(%g steps sub-stepped, %s %g sub-steps)\n", c.dx, c.long_x ? ", box 300 in x" : "", ref.z1, ref.z2,
+                c.dt, e, sub.substepped, c.hard ? "one run: not counted," : "at most", sub.most_substeps);
+    EXPECT_GT(pushed, 0.015);    // the collision pushes the rods apart
+    EXPECT_LT(e, c.hard ? pushed : 0.1 * b);
   }
 }
 

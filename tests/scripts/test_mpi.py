@@ -156,6 +156,38 @@ def write_fibers(path, nl3=3):
     subprocess.run([sys.executable, "-m", "lammps_fiber.build", "fibers", "--nseg", "5", "--rp", "30", "--nl3", str(nl3),
                     "--zeta", "2", "--theta", "0.3", "--phi", "0.2", "--seed", "4", "-o", path],
                    check=True, env=env, capture_output=True)
+# two rods sheared into each other with a stiff law at whole steps of
+# dt gdot 0.2 and 0.25 (the two hard runs of the physics test
+# Friction.SubstepsRecoverFromStepsThatOvershootIntoOverlap): a whole step
+# (0.65, 0.2) and a step's last sub-step (0.55, 0.25) end in an overlap and
+# are taken again, judged by the solve at the step's end; the rods lie on
+# the boundary between the ranks' sub-domains (x = 15). The state in the
+# shortest decimals, as in the physics test: the events depend on its last
+# digit
+OVERLAP = """
+units lj
+atom_style fiberseg
+read_data two.data
+comm_modify cutoff 11
+special_bonds lj 0.0 1.0 1.0
+pair_style fiber/friction normal implicit
+pair_coeff * * scaled 900 200 20
+timestep {dt}
+fix flow all deform 1 xz erate 1.0 remap v
+fix move all fiber/inertialess eta0 1.0 substep 2
+fix out all ave/time {n} 1 {n} f_move[2] f_move[15] f_move[17] file stress.txt format " %.17g"
+dump d all custom {n} traj.dump id x y z
+dump_modify d sort id format float %.17g
+run {n}
+"""
+
+
+def write_two_rods(path, dx):
+    q = "0.7071067811865475 -0.7071067811865475 0 0"
+    with open(path, "w") as f:
+        f.write("FIBER test: two rods\n\n2 atoms\n1 atom types\n\n0 30 xlo xhi\n0 30 ylo yhi\n0 30 zlo zhi\n"
+                "0 0 0 xy xz yz\n\nAtoms # fiberseg\n\n")
+        f.write("1 1 1 0.1 1 %s %r 15 14.925\n2 2 1 0.1 1 %s 15 15 15.075\n" % (q, 15.0 + dx, q))
 
 
 def read_dump(path):
@@ -286,6 +318,17 @@ def main():
                       "for their joints' drift, the others whole" % np,
                       "%g sub-stepped steps, %g after the predictor, %g for drift" % (sig[-1][8], sig[-1][9], sig[-1][10]))
             check_joint_gaps(res, base, "floc-substep", np)
+    for dx, dt in ((0.65, 0.2), (0.55, 0.25)):
+        scene = "overlap-%g-%g" % (dx, dt)
+        out = run_scene(res, base, scene, OVERLAP.format(dt=dt, n=round(8 / dt)),
+                        lambda d: write_two_rods(os.path.join(d, "two.data"), dx))
+        compare(res, scene, out, 30.0)
+        for np, (traj, sig) in sorted(out.items()):
+            res.check(sig[-1][2] > 0 and (dt != 0.2 or sig[-1][3] > 0) and traj[1][2] < 14.925 - 0.015,
+                      "%s on %d ranks: steps sub-stepped%s, the rods pushed apart" % (
+                          scene, np, ", some taken again after a solve within or at the end of the step"
+                          if dt == 0.2 else ""),
+                      "%g sub-stepped, %g taken again, z of rod 1 %.6f" % (sig[-1][2], sig[-1][3], traj[1][2]))
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     dense_floc = os.path.abspath(os.path.join(repo, "bench", "data", "floc_theta0.6.data"))
     out = run_scene(res, base, "dense-floc", DENSE_FLOC.format(data=dense_floc), lambda d: None)
