@@ -40,7 +40,8 @@ constexpr int NHIST = 9;
 FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), scheme(AB2), scheme_given(false), dtv(0.0), exchange(nullptr), joint(nullptr),
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0),
-    resolve_first(0), max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), neigh_flow(true),
+    resolve_first(0), max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), grows_history(false),
+    start_migrates(false), grow_callback(false), neigh_flow(true),
     neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0), in_substep(false), defer_speed(false),
@@ -151,8 +152,10 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
 
   if (scheme == AB2) {
     restart_peratom = 1;
+    grows_history = true;
     grow_arrays(atom->nmax);
     atom->add_callback(Atom::GROW);
+    grow_callback = true;
     atom->add_callback(Atom::RESTART);
     for (int i = 0; i < atom->nmax; i++)
       for (int k = 0; k < NHIST; k++) history[i][k] = 0.0;
@@ -163,8 +166,8 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
 
 FixFiberInertialess::~FixFiberInertialess()
 {
+  if (grow_callback) atom->delete_callback(id, Atom::GROW);
   if (history) {    // allocated for ab2 (the default until init may choose heun)
-    atom->delete_callback(id, Atom::GROW);
     atom->delete_callback(id, Atom::RESTART);
     memory->destroy(history);
   }
@@ -211,6 +214,15 @@ void FixFiberInertialess::init()
   exchange->connect(joint, pair);
   choose_scheme();
   if (substep_efolds > 0.0) check_substep_forces();
+  if (scheme == HEUN && substep_efolds > 0.0 && !start_migrates) {
+    // final_integrate may take a heun step again from its start after the
+    // lists were rebuilt (judge_step_end): its start moves with the atoms
+    start_migrates = true;
+    grow_arrays(atom->nmax);
+    if (!grow_callback) atom->add_callback(Atom::GROW);
+    grow_callback = true;
+  }
+  maxexchange = (grows_history ? NHIST : 0) + (start_migrates ? START_WIDTH : 0);
   if (drift_bound > 0.0 && (scheme != HEUN || !joint))
     error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a heun step leaves: it needs "
                                   "scheme heun (this fix has {}) and a fix fiber/joint{}",
@@ -492,6 +504,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     const double parts = speed_parts(move);
     if (efolds > substep_efolds || parts > 1.0) {
       substep(efolds, parts);
+      mark_step_left();
       check_reneighbor();
       return;
     }
@@ -524,6 +537,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
         whole_step = update->ntimestep;
         whole_efolds = efolds;
       }
+      mark_step_left();
     }
     check_reneighbor();
     return;
@@ -590,7 +604,7 @@ void FixFiberInertialess::heun_step(double t_end)
   const int nlocal = atom->nlocal;
   if (atom->nmax > nmax_start) {
     nmax_start = atom->nmax;
-    memory->grow(start, nmax_start, 13, "fiber/inertialess:start");
+    memory->grow(start, nmax_start, START_WIDTH, "fiber/inertialess:start");
   }
   // predictor
   for (int i = 0; i < nlocal; i++) {
@@ -843,24 +857,39 @@ void FixFiberInertialess::restart(char *buf)
 
 void FixFiberInertialess::grow_arrays(int nmax)
 {
-  memory->grow(history, nmax, NHIST, "fiber/inertialess:history");
+  if (grows_history) memory->grow(history, nmax, NHIST, "fiber/inertialess:history");
+  if (start_migrates && nmax > nmax_start) {
+    nmax_start = nmax;
+    memory->grow(start, nmax_start, START_WIDTH, "fiber/inertialess:start");
+  }
 }
 
 void FixFiberInertialess::copy_arrays(int i, int j, int /*delflag*/)
 {
-  for (int k = 0; k < NHIST; k++) history[j][k] = history[i][k];
+  if (grows_history)
+    for (int k = 0; k < NHIST; k++) history[j][k] = history[i][k];
+  if (start_migrates)
+    for (int k = 0; k < START_WIDTH; k++) start[j][k] = start[i][k];
 }
 
 int FixFiberInertialess::pack_exchange(int i, double *buf)
 {
-  for (int k = 0; k < NHIST; k++) buf[k] = history[i][k];
-  return NHIST;
+  int m = 0;
+  if (grows_history)
+    for (int k = 0; k < NHIST; k++) buf[m++] = history[i][k];
+  if (start_migrates)
+    for (int k = 0; k < START_WIDTH; k++) buf[m++] = start[i][k];
+  return m;
 }
 
 int FixFiberInertialess::unpack_exchange(int nlocal, double *buf)
 {
-  for (int k = 0; k < NHIST; k++) history[nlocal][k] = buf[k];
-  return NHIST;
+  int m = 0;
+  if (grows_history)
+    for (int k = 0; k < NHIST; k++) history[nlocal][k] = buf[m++];
+  if (start_migrates)
+    for (int k = 0; k < START_WIDTH; k++) start[nlocal][k] = buf[m++];
+  return m;
 }
 
 int FixFiberInertialess::pack_restart(int i, double *buf)
@@ -892,5 +921,5 @@ int FixFiberInertialess::maxsize_restart()
 double FixFiberInertialess::memory_usage()
 {
   return (history ? static_cast<double>(atom->nmax) * NHIST * sizeof(double) : 0.0) +
-      static_cast<double>(nmax_start) * 13 * sizeof(double);
+      static_cast<double>(nmax_start) * START_WIDTH * sizeof(double);
 }

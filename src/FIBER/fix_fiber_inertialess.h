@@ -133,9 +133,17 @@ class FixFiberInertialess : public Fix {
   double h_build[6];
   void check_reneighbor();
 
-  // Heun: the state at the start of the step (owned atoms, grown to nmax)
+  // Heun: the state at the start of the step (owned atoms, grown to nmax):
+  // 0-2 x, 3-5 v, 6-8 omega, 9-12 quat, 13-15 x where initial_integrate left
+  // it (START_LEFT, for a step judged in final_integrate). With substep it
+  // moves with its atoms (exchange, sort: start_migrates), so that a step
+  // whose lists were rebuilt before final_integrate can still be taken again
+  static constexpr int START_LEFT = 13, START_WIDTH = 16;
   double **start;
   int nmax_start;
+  bool grows_history;     // history is a per-atom array (ab2 at construction)
+  bool start_migrates;    // start is one too
+  bool grow_callback;     // registered with Atom::GROW
 
   // sub-steps (keyword substep, fix_fiber_inertialess_substep.cpp): a step
   // whose contacts would change their normal force by more than
@@ -160,13 +168,15 @@ class FixFiberInertialess : public Fix {
   bool defer_speed;    // ...in a sub-step that can still be taken again (fix_fiber_inertialess_substep.cpp)
   double step_move;    // this rank's largest move relative to the flow in dtv, from the last such solve
   double box_start[9], box_end[9];    // the step's box: boxlo, boxhi, xy, xz, yz
+  double box_left[9];                  // ... as initial_integrate left it (a flip since shifts the step's box)
   // the end of a heun step is judged by the solve at its end, which
   // final_integrate makes: a whole step (whole_step: that step, its start
   // kept) or a sub-stepped step's last sub-step (last_step) whose end moves
   // a segment too fast ended in an overlap and is taken again from its
-  // start, unless the lists were rebuilt in between; where a rebuild is due
-  // the sub-step loop judges its last sub-step itself (end_too_fast), and so
-  // does every loop run from final_integrate (in_final). That solve's
+  // start (start_follows_remap if the lists were rebuilt in between: atoms
+  // may have moved by a period or a box flip); a sub-step loop run from
+  // final_integrate judges its last sub-step itself (in_final,
+  // end_too_fast). That solve's
   // start_estimates are the next step's (no solve in between: kept.step)
   bigint whole_step;
   double whole_efolds;    // e-folds of its start's solve
@@ -180,8 +190,9 @@ class FixFiberInertialess : public Fix {
   } kept;
   bool in_final;
   bool end_too_fast(double h);
-  bool rebuild_due();
   void judge_step_end();
+  void mark_step_left();
+  void start_follows_remap();
   double local_efolds() const;
   double global_efolds() const;
   double local_drift();

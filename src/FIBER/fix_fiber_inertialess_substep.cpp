@@ -27,7 +27,6 @@
 #include "fix_fiber_joint.h"
 #include "modify.h"
 #include "neighbor.h"
-#include "output.h"
 #include "pair_fiber_friction.h"
 #include "update.h"
 
@@ -271,10 +270,10 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     // end: if that moves a segment more than a quarter of the ghost cutoff
     // in the sub-step's length, the sub-step ended in an overlap and is
     // taken again in twice its parts. final_integrate's solve judges it
-    // (no cost) unless the lists are rebuilt before it (then atoms can
-    // change ranks and start no longer holds them): then a solve here does
+    // (no cost; start moves with the atoms through a list rebuild before
+    // it), except in a loop run from final_integrate: a solve here does
     if (scheme == HEUN && t_end >= 1.0) {
-      if (in_final || rebuild_due()) {
+      if (in_final) {
         if (end_too_fast(h)) {
           restore_start(t);
           planned = 2.0 * parts;
@@ -319,34 +318,16 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
   if (redone) substep_drift++;
 }
 
-/* will the lists be rebuilt before this step's force evaluation? What
-   Neighbor::decide can ask for it with (reneighbor flow: LAMMPS's own
-   distance check is off): a restart file at this step, a fix that asks for
-   this step (fix deform's box flips), a flip that check_reneighbor brings
-   forward to this step, the lists' bound as check_reneighbor tests it after
-   the sub-steps. With LAMMPS's own check, assume they will */
-
-bool FixFiberInertialess::rebuild_due()
-{
-  const bigint n = update->ntimestep;
-  if (!neigh_flow || !lamda0) return true;
-  if (output->restart_flag && output->next_restart == n) return true;
-  for (int j = 0; j < modify->nfix; j++)
-    if (modify->fix[j]->force_reneighbor && modify->fix[j]->next_reneighbor == n) return true;
-  if (deform && deform->next_reneighbor == n + 1) return true;
-  return lists_outdated();
-}
-
 /* final_integrate's judge of a heun step's end, with the velocities just
    solved there: a whole step (whole_step) or a sub-stepped step's last
    sub-step (last_step) whose end would move a segment by more than a
    quarter of the ghost cutoff in its length ended in an overlap (a whole
    step's start and predictor were slow) and is taken again from its start,
    a whole step in two sub-steps (planned from its start's rate), a sub-step
-   in twice its parts, each judged in turn; unless the lists were rebuilt
-   since its start (atoms may have changed ranks and indices, so start no
-   longer holds them: the next step is sub-stepped for that speed instead).
-   The reduction is the next step's start_estimates, kept for it */
+   in twice its parts, each judged in turn. If the lists were rebuilt since,
+   start came with the atoms to their ranks and indices and is first moved
+   to the periodic images they are in now (start_follows_remap). The
+   reduction is the next step's start_estimates, kept for it */
 
 void FixFiberInertialess::judge_step_end()
 {
@@ -356,7 +337,8 @@ void FixFiberInertialess::judge_step_end()
   start_estimates(kept.efolds, kept.move);
   kept.step = n;
   const double length = whole ? 1.0 : last_step.h / update->dt;    // of the judged (sub-)step
-  if (!(kept.move * length > move_bound()) || neighbor->ago == 0) return;
+  if (!(kept.move * length > move_bound())) return;
+  if (neighbor->ago == 0) start_follows_remap();
   in_final = true;
   if (whole) {
     restore_start(0.0);
@@ -371,9 +353,57 @@ void FixFiberInertialess::judge_step_end()
   if (neigh_flow && lamda0 && lists_outdated()) next_reneighbor = n + 1;
 }
 
-/* the judge of a step's last sub-step h where the lists are due to be
-   rebuilt before final_integrate: the forces and a solve at the step's end
-   as final_integrate will make them (the whole step's dt for the implicit
+/* where initial_integrate leaves the segments and the box of a step that
+   final_integrate judges (start[i] + START_LEFT, box_left): what a list
+   rebuild in between does to them is then known */
+
+void FixFiberInertialess::mark_step_left()
+{
+  const bigint n = update->ntimestep;
+  if (!start_migrates || (whole_step != n && last_step.step != n)) return;
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit)
+      for (int k = 0; k < 3; k++) start[i][START_LEFT + k] = x[i][k];
+  box_state(box_left);
+}
+
+/* after a list rebuild within the step: the rebuild moved atoms by lattice
+   vectors only (periodic remaps, a box flip's remap), so each start moves by
+   its atom's shift, and its velocity by the flow's difference there
+   (LAMMPS's remap v does the same to v); a box flip changed the tilt, which
+   the step's box follows (0 shifts leave every number as it was) */
+
+void FixFiberInertialess::start_follows_remap()
+{
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const FiberNumerics::AmbientFlow flow = current_flow();
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    double *s0 = start[i];
+    const Eigen::Vector3d shift(x[i][0] - s0[START_LEFT], x[i][1] - s0[START_LEFT + 1],
+                                x[i][2] - s0[START_LEFT + 2]);
+    if (shift.isZero(0.0)) continue;
+    const Eigen::Vector3d dv = flow.Gamma * shift;
+    for (int k = 0; k < 3; k++) {
+      s0[k] += shift[k];
+      s0[3 + k] += dv[k];
+    }
+  }
+  double now[9];
+  box_state(now);
+  for (int k = 0; k < 9; k++) {
+    const double shift = now[k] - box_left[k];
+    box_start[k] += shift;
+    box_end[k] += shift;
+  }
+}
+
+/* the judge of the last sub-step h of a loop run from final_integrate
+   (judge_step_end), which no later solve judges: the forces and a solve at
+   the step's end as final_integrate makes them (the whole step's dt for the implicit
    normal rows), but without closing the joints, so that the step goes on
    as without the judge when it stands; true if its velocities would move a
    segment by more than a quarter of the ghost cutoff in h. (Keeping this

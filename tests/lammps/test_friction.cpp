@@ -605,18 +605,28 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
   // they happen in one run of the whole 8 strain units from the data below,
   // written with the shortest decimal numbers of the state (run step by step,
   // or from the numbers computed here, which differ in the 16th digit, the
-  // two trajectories miss them). z is then off by 7.3e-3 and 4.6e-3 (1.4e-2
-  // and 1.5e-2 on the other trajectories); for them the test asks that they
+  // two trajectories miss them). z is then off by 7.3e-3 and 1.6e-3 (4.6e-3
+  // while the sub-step loop judged a last sub-step before a list rebuild by
+  // a solve of its own; 1.4e-2 and 1.5e-2 on the other trajectories); for
+  // them the test asks that they
   // run through and that the collision is resolved, the error below the
   // collision's displacement of the rods (0.027: rods that passed through
-  // each other would end at least that far off).
+  // each other would end at least that far off). Three more ended with the
+  // ERROR until a step could be taken again after a list rebuild within it
+  // (the step's start now moves with its atoms): whole steps that ended in
+  // the overlap at a rebuild, at offset 0.60, dt 0.3, and in the long box
+  // at 0.60, dt 0.25 and 0.64, dt 0.3 (one run from the data written with
+  // 17 digits; z then off by 2.7e-3, 1.6e-2 and 1.8e-4), and at 0.595, dt
+  // 0.3, where that rebuild flips the box (its tilt xz -30: 7.7e-3). Of the 66 runs of
+  // offsets 0.55-0.65 in steps of 0.01 at dt 0.2, 0.25, 0.3 in both boxes,
+  // 62 of the other 63 give the same numbers as before (bench/README.md).
   const double b = 0.1, dz = 1.5 * b;
   const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
   struct Run {
     double z1 = 0, z2 = 0, substepped = 0, most_substeps = 0;
   };
   const auto run = [&](double dx, double dt, const std::string &substep, bool shortest = false,
-                       bool long_x = false) {
+                       bool long_x = false, bool one_run = false) {
     if (shortest)    // the same state, its numbers as their shortest decimals
       write_data(tmp("overshoot.data"), 30.0,
                  {{1, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0 + dx, 15, 14.925},
@@ -633,9 +643,10 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
            "\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0" + substep);
     Run r;
     const int n = static_cast<int>(std::lround(8.0 / dt));
-    if (substep.empty() || shortest) L.cmd("run " + std::to_string(n));
-    if (shortest) r.substepped = output(L.fix("move"), FixFiberInertialess::SUBSTEPPED);
-    for (int k = 0; !substep.empty() && !shortest && k < n; k++) {    // per step: the sub-steps of each
+    one_run = one_run || shortest || substep.empty();
+    if (one_run) L.cmd("run " + std::to_string(n));
+    if (one_run && !substep.empty()) r.substepped = output(L.fix("move"), FixFiberInertialess::SUBSTEPPED);
+    for (int k = 0; !one_run && k < n; k++) {    // per step: the sub-steps of each
       L.cmd(k == 0 ? "run 1" : "run 1 pre no post no");
       const double m = output(L.fix("move"), FixFiberInertialess::SUBSTEPS);
       r.most_substeps = std::max(r.most_substeps, m);
@@ -647,16 +658,19 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
   };
   struct Case {
     double dx, dt;
-    bool hard, long_x;
+    bool hard, long_x, digits17 = false;    // hard: one run (from the shortest decimals unless digits17)
   };
   for (const Case &c : {Case{0.57, 0.25, false, false}, Case{0.59, 0.25, false, false},
                         Case{0.61, 0.25, false, false}, Case{0.63, 0.25, false, false},
                         Case{0.65, 0.25, false, false}, Case{0.55, 0.25, true, false}, Case{0.65, 0.2, true, false},
-                        Case{0.65, 0.2, true, true}}) {
-    const Run ref = run(c.dx, 0.0005, "", false, c.long_x), sub = run(c.dx, c.dt, " substep 2", c.hard, c.long_x);
+                        Case{0.65, 0.2, true, true}, Case{0.60, 0.3, true, false, true},
+                        Case{0.60, 0.25, true, true, true}, Case{0.64, 0.3, true, true, true},
+                        Case{0.595, 0.3, true, false, true}}) {
+    const Run ref = run(c.dx, 0.0005, "", false, c.long_x),
+              sub = run(c.dx, c.dt, " substep 2", c.hard && !c.digits17, c.long_x, c.hard);
     const double e = std::max(std::fabs(sub.z1 - ref.z1), std::fabs(sub.z2 - ref.z2));
     const double pushed = 15.0 - 0.5 * dz - ref.z1;    // the collision's displacement of each rod
-    std::printf("[ overshoot ] offset %.2f%s: z of the rods %.5f %.5f (reference), substep 2 at dt %g off by %.3e "
+    std::printf("[ overshoot ] offset %g%s: z of the rods %.5f %.5f (reference), substep 2 at dt %g off by %.3e "
                 "(%g steps sub-stepped, %s %g sub-steps)\n", c.dx, c.long_x ? ", box 300 in x" : "", ref.z1, ref.z2,
                 c.dt, e, sub.substepped, c.hard ? "one run: not counted," : "at most", sub.most_substeps);
     EXPECT_GT(pushed, 0.015);    // the collision pushes the rods apart

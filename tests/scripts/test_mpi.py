@@ -160,7 +160,10 @@ def write_fibers(path, nl3=3):
 # dt gdot 0.2 and 0.25 (the two hard runs of the physics test
 # Friction.SubstepsRecoverFromStepsThatOvershootIntoOverlap): a whole step
 # (0.65, 0.2) and a step's last sub-step (0.55, 0.25) end in an overlap and
-# are taken again, judged by the solve at the step's end; the rods lie on
+# are taken again, judged by the solve at the step's end; at (0.60, 0.3) a
+# whole step ends in the overlap at a list rebuild (atoms change ranks) and
+# is taken again from the start that moved with them, at (0.595, 0.3) at a
+# rebuild that flips the box (the start follows the flip); the rods lie on
 # the boundary between the ranks' sub-domains (x = 15). The state in the
 # shortest decimals, as in the physics test: the events depend on its last
 # digit
@@ -318,16 +321,17 @@ def main():
                       "for their joints' drift, the others whole" % np,
                       "%g sub-stepped steps, %g after the predictor, %g for drift" % (sig[-1][8], sig[-1][9], sig[-1][10]))
             check_joint_gaps(res, base, "floc-substep", np)
-    for dx, dt in ((0.65, 0.2), (0.55, 0.25)):
+    for dx, dt in ((0.65, 0.2), (0.55, 0.25), (0.60, 0.3), (0.595, 0.3)):
         scene = "overlap-%g-%g" % (dx, dt)
         out = run_scene(res, base, scene, OVERLAP.format(dt=dt, n=round(8 / dt)),
                         lambda d: write_two_rods(os.path.join(d, "two.data"), dx))
         compare(res, scene, out, 30.0)
         for np, (traj, sig) in sorted(out.items()):
-            res.check(sig[-1][2] > 0 and (dt != 0.2 or sig[-1][3] > 0) and traj[1][2] < 14.925 - 0.015,
+            again = dt != 0.25    # whole steps taken again (counted by output 17)
+            res.check(sig[-1][2] > 0 and (not again or sig[-1][3] > 0) and traj[1][2] < 14.925 - 0.015,
                       "%s on %d ranks: steps sub-stepped%s, the rods pushed apart" % (
                           scene, np, ", some taken again after a solve within or at the end of the step"
-                          if dt == 0.2 else ""),
+                          if again else ""),
                       "%g sub-stepped, %g taken again, z of rod 1 %.6f" % (sig[-1][2], sig[-1][3], traj[1][2]))
     repo = os.path.join(os.path.dirname(__file__), "..", "..")
     dense_floc = os.path.abspath(os.path.join(repo, "bench", "data", "floc_theta0.6.data"))
