@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(FIBER_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with Debian's lammps module")
 
-add_executable(test_numerics unit/test_resistance.cpp unit/test_kinematics.cpp unit/test_block_tridiagonal.cpp unit/test_chain.cpp unit/test_chain_batch.cpp unit/test_segment_contact.cpp unit/test_cluster.cpp unit/test_sparse_cholesky.cpp unit/test_conjugate_gradients.cpp unit/test_ghost_message.cpp unit/test_velocity_solve.cpp)
+add_executable(test_numerics unit/test_resistance.cpp unit/test_kinematics.cpp unit/test_block_tridiagonal.cpp unit/test_chain.cpp unit/test_chain_batch.cpp unit/test_segment_contact.cpp unit/test_cluster.cpp unit/test_sparse_cholesky.cpp unit/test_conjugate_gradients.cpp unit/test_ghost_message.cpp unit/test_ghost_picks.cpp unit/test_velocity_solve.cpp)
 target_link_libraries(test_numerics PRIVATE fiber_numerics GTest::gtest_main)
 add_test(NAME numerics COMMAND test_numerics)
 

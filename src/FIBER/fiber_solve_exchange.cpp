@@ -41,7 +41,8 @@ Eigen::Vector3d vec(const double *v)
 
 FiberSolveExchange::FiberSolveExchange(LAMMPS *lmp, Fix *fix) :
     Pointers(lmp), result(nullptr), friction(nullptr), owner(fix), joint(nullptr), pair(nullptr), nmax(0),
-    forward_projection(false), have_clusters(false), ghost_dx(nullptr)
+    forward_projection(false), picks_version(-1), picking(false), sparse_forward(false), have_clusters(false),
+    ghost_dx(nullptr)
 {
   for (double &v : virial) v = 0.0;
   wall[0] = wall[1] = 0.0;
@@ -532,7 +533,11 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
   if (getenv("FIBER_BARRIER")) MPI_Barrier(world);
   const double t0 = seconds();
   // 1. ghosts carry their owners' total force and torque
-  if (comm->nprocs > 1 && joint) comm->forward_comm_fix(owner, COMM_FORWARD);
+  if (comm->nprocs > 1 && joint) {
+    pick_ghosts();
+    ghost_picks.next = 0;
+    comm->forward_comm_fix(owner, COMM_FORWARD);
+  }
   // 2-3.
   const bool contacts = have_clusters = find_clusters();
   const FiberNumerics::FiberChainList *L = joint ? &joint->chains() : nullptr;
@@ -574,6 +579,27 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
 
 /* ---------------------------------------------------------------------- */
 
+/* the ghosts this rank's fibers read (fix fiber/joint's chains: those of
+   the fibers whose middle segment it owns), marked and made known to the
+   senders; again whenever the chains were rebuilt */
+
+void FiberSolveExchange::pick_ghosts()
+{
+  const FiberNumerics::FiberChainList &L = joint->chains();
+  if (L.version == picks_version) return;
+  picks_version = L.version;
+  sparse_forward = comm->style == 0;
+  if (!sparse_forward) return;
+  const int nlocal = atom->nlocal;
+  ghost_picks.used.assign(nlocal + atom->nghost, 0);
+  for (int j : L.atom)
+    if (j >= nlocal) ghost_picks.used[j] = 1;
+  ghost_picks.picks.clear();
+  picking = true;
+  comm->reverse_comm_fix(owner, 1);
+  picking = false;
+}
+
 void FiberSolveExchange::project_ghosts()
 {
   if (!joint) return;
@@ -591,6 +617,14 @@ int FiberSolveExchange::pack_forward(int n, int *list, double *buf)
     for (int i = 0; i < n; i++) {
       const int j = list[i];
       for (int k = 0; k < 3; k++) buf[m++] = j < nlocal ? result[j][6 + k] : ghost_dx[j][k];
+    }
+    return m;
+  }
+  if (sparse_forward) {
+    for (int i : ghost_picks.forward_swap()) {
+      const int j = list[i];
+      for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
+      for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
     }
     return m;
   }
@@ -616,6 +650,7 @@ void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
     return;
   }
   for (int i = first; i < first + n; i++) {
+    if (sparse_forward && !ghost_picks.used[i]) continue;
     for (int k = 0; k < 3; k++) f[i][k] = buf[m++];
     for (int k = 0; k < 3; k++) torque[i][k] = buf[m++];
   }
@@ -623,10 +658,15 @@ void FiberSolveExchange::unpack_forward(int n, int first, double *buf)
 
 int FiberSolveExchange::pack_reverse(int n, int first, double *buf)
 {
+  if (picking) return ghost_picks.pack_marks(n, first, buf);
   return FiberNumerics::pack_rows_with_values<RESULT_WIDTH, FRICTION_WIDTH>(n, first, result, friction, buf);
 }
 
 void FiberSolveExchange::unpack_reverse(int n, int *list, double *buf)
 {
+  if (picking) {
+    ghost_picks.unpack_marks(n, list, buf, atom->nlocal);
+    return;
+  }
   FiberNumerics::add_rows_with_values<RESULT_WIDTH, FRICTION_WIDTH>(n, list, result, friction, buf);
 }

@@ -29,6 +29,7 @@
 #include "pointers.h"
 #include "fiber_contact_record.h"
 #include "fiber_ghost_message.h"
+#include "fiber_ghost_picks.h"
 #include "fiber_velocity_solve.h"
 
 #include <vector>
@@ -60,7 +61,8 @@ class FiberSolveExchange : protected Pointers {
   double wall[2];      // wall time of the chains (local fibers) and of the clusters (gather, solve)
 
   // communication through the owner fix: forward = force and torque before
-  // a solve, or the projection of the owners to their ghosts after it;
+  // a solve (to the ghosts the solve reads: fiber_ghost_picks.h), or the
+  // projection of the owners to their ghosts after it (to all);
   // reverse = result and friction, of the ghosts that hold any
   // (fiber_ghost_message.h)
   static constexpr int RESULT_WIDTH = 9, FRICTION_WIDTH = 4;    // values per atom of result and friction
@@ -87,6 +89,14 @@ class FiberSolveExchange : protected Pointers {
   class PairFiberFriction *pair;
   int nmax;
   bool forward_projection;    // what the forward communication carries
+  // the ghosts whose force and torque the solve reads, found again when fix
+  // fiber/joint rebuilds its chains (after each rebuild of the ghosts); only
+  // with comm_style brick (the order of its swaps), else all ghosts
+  FiberNumerics::GhostPicks ghost_picks;
+  int picks_version;          // of the chain list the picks were made for
+  bool picking;               // the reverse communication carries the marks
+  bool sparse_forward;        // the forward message of force and torque is picked
+  void pick_ghosts();
   bool have_clusters;         // the last solve had contact rows (on some rank)
   double **ghost_dx;          // projection received by ghosts (sent on to further images)
   std::vector<std::int64_t> chain_fiber;    // fiber ID of each chain of the solve

@@ -54,7 +54,7 @@ constexpr double DEFAULT_IMPLICIT_RATE_DT = 1.0;
 PairFiberFriction::PairFiberFriction(LAMMPS *lmp) :
     Pair(lmp), law(nullptr), Fcoef(nullptr), acoef(nullptr), hcut(nullptr), mu_s(nullptr),
     mu_k(nullptr), hcut_global(-1.0), exclude_fiber(0), normal_implicit(0), implicit_rate_dt(DEFAULT_IMPLICIT_RATE_DT), friction_gap(-1.0), scaled(false), gdot(0.0), maxl(0.0), maxb(0.0),
-    have_mobility(false), fcontact(nullptr), nmax_contact(0), recording(false), axis(nullptr)
+    have_mobility(false), fcontact(nullptr), fcontact_summed(true), nmax_contact(0), recording(false), axis(nullptr)
 {
   for (double &w : contact_virial) w = 0.0;
   for (double &w : normal_virial) w = 0.0;
@@ -406,7 +406,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
   pvector[1] = fsum;
 
   for (int k = 0; k < 6; k++) normal_virial[k] = W[k];
-  if (newton_pair) comm->reverse_comm_pair(this);
+  fcontact_summed = !newton_pair;    // else when extract reads it
 }
 
 /* per local and ghost atom: contact force and counts zeroed, the axis p of
@@ -496,7 +496,10 @@ void PairFiberFriction::unpack_reverse_comm(int n, int *list, double *buf)
    "contact_virial" (6, this rank's share of the normal forces; the friction
    part is the velocity solve's, fix fiber/inertialess), "fcontact" (per
    atom: normal contact force 0-2, number of contacts 3, largest gap
-   relaxation rate times dt 4, of the last force evaluation) */
+   relaxation rate times dt 4, of the last force evaluation; with newton
+   on, the first read after a force evaluation adds the ghosts' share into
+   their owners, a reverse communication: every rank must read it, as the
+   computes do) */
 
 void *PairFiberFriction::extract(const char *name, int &dim)
 {
@@ -506,6 +509,10 @@ void *PairFiberFriction::extract(const char *name, int &dim)
     return contact_virial;
   }
   if (strcmp(name, "fcontact") == 0) {
+    if (!fcontact_summed) {
+      comm->reverse_comm_pair(this);
+      fcontact_summed = true;
+    }
     dim = 2;
     return fcontact;
   }

@@ -82,6 +82,11 @@ class PairFiberFriction : public Pair {
   // the contact force on every atom (after reverse communication)
   double contact_virial[6], normal_virial[6];
   double **fcontact;
+  // the ghosts' fcontact is added into their owners only when it is read
+  // (extract), not at every force evaluation: only the output computes
+  // read it, and the message (5 values per ghost) was ~1 % of a step on two
+  // ranks (bench/README.md)
+  bool fcontact_summed;
   int nmax_contact;
 
   bool recording;
