@@ -45,7 +45,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0), in_substep(false), defer_speed(false),
-    step_move(0.0), whole_step(-1), whole_efolds(0.0), in_final(false)
+    step_move(0.0), whole_step(-1), whole_efolds(0.0), whole_deepest(0.0), in_final(false)
 {
   set_up_steps[0] = set_up_steps[1] = -1;
   double eta0 = -1.0, reuse_tolerance = DEFAULT_REUSE_TOLERANCE;
@@ -498,9 +498,9 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   }
   last_substeps = 1;
   whole_step = -1;
-  double efolds = kept.efolds, move = kept.move;    // of the step's start (substep)
+  double efolds = kept.efolds, move = kept.move, deepest = kept.deepest;    // of the step's start (substep)
   if (substep_efolds > 0.0) {
-    if (kept.step != update->ntimestep - 1) start_estimates(efolds, move);
+    if (kept.step != update->ntimestep - 1) start_estimates(efolds, move, deepest);
     const double parts = speed_parts(move);
     if (efolds > substep_efolds || parts > 1.0) {
       substep(efolds, parts);
@@ -536,6 +536,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
       } else {
         whole_step = update->ntimestep;
         whole_efolds = efolds;
+        whole_deepest = deepest;
       }
       mark_step_left();
     }

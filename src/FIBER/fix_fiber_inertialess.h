@@ -178,18 +178,25 @@ class FixFiberInertialess : public Fix {
   // final_integrate judges its last sub-step itself (in_final,
   // end_too_fast). That solve's
   // start_estimates are the next step's (no solve in between: kept.step)
+  // A (sub-)step also ended wrong if it ended in an overlap deeper by more
+  // than e e-folds than the deepest contact at its start (overshoot: a
+  // contact that approached from beyond the rows' range within it, which
+  // the e-folds of its start do not see; 'deepest' is the smallest a h of
+  // the force evaluation)
   bigint whole_step;
-  double whole_efolds;    // e-folds of its start's solve
+  double whole_efolds, whole_deepest;    // e-folds and deepest a h of its start
   struct {
     bigint step = -1;
     double t = 0.0, h = 0.0, efolds = 0.0, parts = 1.0;    // its start, length, start's e-folds, parts
+    double deepest = 0.0;                                   // start's deepest a h
   } last_step;
   struct {
     bigint step = -1;
-    double efolds = 0.0, move = 0.0;
+    double efolds = 0.0, move = 0.0, deepest = 0.0;
   } kept;
   bool in_final;
-  bool end_too_fast(double h);
+  bool end_too_fast(double h, double start_deepest);
+  bool overshoot(double start_deepest, double end_deepest) const;
   void judge_step_end();
   void mark_step_left();
   void start_follows_remap();
@@ -197,7 +204,7 @@ class FixFiberInertialess : public Fix {
   double global_efolds() const;
   double local_drift();
   double late_estimates(double &move);
-  void start_estimates(double &efolds, double &move) const;
+  void start_estimates(double &efolds, double &move, double &deepest) const;
   double move_bound() const;    // a quarter of the ghost cutoff: the most a (sub-)step may move a segment
   double speed_parts(double move) const;
   void substep(double efolds, double min_parts = 1.0, bool for_drift = false, double t0 = 0.0);

@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 using namespace LAMMPS_NS;
@@ -94,17 +95,30 @@ double FixFiberInertialess::local_drift()
   return joint->local_max_gap();
 }
 
-/* at a step's start: the e-folds of the last solve (global_efolds) and the
+/* at a step's start: the e-folds of the last solve (global_efolds), the
    largest move relative to the flow that its velocities would make in the
-   whole step (step_move), in one reduction */
+   whole step (step_move) and the deepest contact of the last force
+   evaluation (smallest a h), in one reduction */
 
-void FixFiberInertialess::start_estimates(double &efolds, double &move) const
+void FixFiberInertialess::start_estimates(double &efolds, double &move, double &deepest) const
 {
-  const double mine[2] = {local_efolds(), step_move};
-  double all[2];
-  MPI_Allreduce(mine, all, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double mine[3] = {local_efolds(), step_move,
+                          pair ? -pair->deepest_decay_gap() : -std::numeric_limits<double>::infinity()};
+  double all[3];
+  MPI_Allreduce(mine, all, 3, MPI_DOUBLE, MPI_MAX, world);
   efolds = all[0];
   move = all[1];
+  deepest = -all[2];
+}
+
+/* a (sub-)step that ends in an overlap more than e e-folds deeper than its
+   start's deepest contact: a contact's force grew by more than e e-folds in
+   it, which the rates of its start missed (a contact without rows there,
+   a h >= 5, closing within the step; bench/README.md, the two rods) */
+
+bool FixFiberInertialess::overshoot(double start_deepest, double end_deepest) const
+{
+  return end_deepest < 0.0 && start_deepest - end_deepest > substep_efolds;
 }
 
 /* after a whole heun step or a sub-step: the e-folds of its last solve, its
@@ -188,6 +202,7 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     bool relaxed = false;    // it was longer than its plan
     double t = 0.0, h = 0.0, rate = 0.0;    // its start, length, start's rate
     double plan = 1.0, parts = 1.0;         // its planned and taken parts
+    double deepest = 0.0;                   // its start's deepest a h
   } last;
   bool stale = false;    // this step's sub-steps went past the lists' half-skin bound
   bool redone = for_drift;    // the step, or a sub-step, was taken again for its joints' drift
@@ -218,13 +233,13 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     defer_speed = relaxed || last.judge;
     substep_forces();
     solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, true, false);
-    double start_efolds, move;    // move: 0 unless defer_speed
-    start_estimates(start_efolds, move);
+    double start_efolds, move, deepest;    // move: 0 unless defer_speed
+    start_estimates(start_efolds, move, deepest);
     const bool fast = move > bound, too_fast = fast || start_efolds > substep_efolds;
-    if (last.judge && (fast || (last.relaxed && too_fast))) {
-      // the last sub-step ended too fast: again from its start (which
-      // heun_step kept), in its planned parts if it was longer than them,
-      // else in twice its parts
+    if (last.judge && (fast || (last.relaxed && too_fast) || overshoot(last.deepest, deepest))) {
+      // the last sub-step ended too fast or in an overshoot: again from its
+      // start (which heun_step kept), in its planned parts if it was longer
+      // than them, else in twice its parts
       restore_start(last.t);
       t = last.t;
       planned = last.relaxed ? last.plan : 2.0 * last.parts;
@@ -274,18 +289,19 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     // it), except in a loop run from final_integrate: a solve here does
     if (scheme == HEUN && t_end >= 1.0) {
       if (in_final) {
-        if (end_too_fast(h)) {
+        if (end_too_fast(h, deepest)) {
           restore_start(t);
           planned = 2.0 * parts;
           retaking = true;
           continue;
         }
       } else {
-        last_step = {update->ntimestep, t, h, rate * dt, parts};
+        last_step = {update->ntimestep, t, h, rate * dt, parts, deepest};
       }
     }
     last.judge = scheme == HEUN && t_end < 1.0;
     last.relaxed = relaxed;
+    last.deepest = deepest;
     last.t = t;
     last.h = h;
     last.plan = plan;
@@ -334,10 +350,11 @@ void FixFiberInertialess::judge_step_end()
   const bigint n = update->ntimestep;
   const bool whole = whole_step == n;
   if (!whole && last_step.step != n) return;
-  start_estimates(kept.efolds, kept.move);
+  start_estimates(kept.efolds, kept.move, kept.deepest);
   kept.step = n;
   const double length = whole ? 1.0 : last_step.h / update->dt;    // of the judged (sub-)step
-  if (!(kept.move * length > move_bound())) return;
+  if (!(kept.move * length > move_bound()) && !overshoot(whole ? whole_deepest : last_step.deepest, kept.deepest))
+    return;
   if (neighbor->ago == 0) start_follows_remap();
   in_final = true;
   if (whole) {
@@ -411,7 +428,7 @@ void FixFiberInertialess::start_follows_remap()
    forces of the projected positions, which its predictor then finds
    changed: 20 % more steps sub-stepped in the Fig. 9 floc, bench/README) */
 
-bool FixFiberInertialess::end_too_fast(double h)
+bool FixFiberInertialess::end_too_fast(double h, double start_deepest)
 {
   dtv = update->dt;
   pair->set_step(0.0);
@@ -419,9 +436,9 @@ bool FixFiberInertialess::end_too_fast(double h)
   substep_forces();
   solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, false, false);
   defer_speed = false;
-  double efolds, move;
-  start_estimates(efolds, move);
-  return move * (h / update->dt) > move_bound();
+  double efolds, move, deepest;
+  start_estimates(efolds, move, deepest);
+  return move * (h / update->dt) > move_bound() || overshoot(start_deepest, deepest);
 }
 
 /* back to the start of the last heun (sub-)step, the state heun_step kept,

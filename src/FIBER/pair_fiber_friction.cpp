@@ -24,6 +24,7 @@
 #include "update.h"
 
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <vector>
 
@@ -330,6 +331,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
   double W[6] = {0, 0, 0, 0, 0, 0};
   records.clear();
   explicit_rate_max = 0.0;
+  deepest_ah = std::numeric_limits<double>::infinity();
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii], itype = type[i];
@@ -350,6 +352,7 @@ void PairFiberFriction::compute(int eflag, int vflag)
       if (h >= hcut[itype][jtype]) continue;
       double a;
       const double fn = normal_force(itype, jtype, 0.5 * (halflen[i] + halflen[j]), 0.5 * (radius[i] + radius[j]), h, a);
+      deepest_ah = std::min(deepest_ah, a * h);
       const Eigen::Vector3d Fi = -fn * c.n;    // on i, pointing away from j
       const Eigen::Vector3d Ti = (c.s * pi).cross(Fi);
       const bool both = j < nlocal || newton_pair;

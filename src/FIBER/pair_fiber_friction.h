@@ -53,6 +53,10 @@ class PairFiberFriction : public Pair {
   // evaluation over this rank's contacts outside the velocity solve: a
   // bound of a |dh/dt| for each of them (fix fiber/inertialess substep)
   double explicit_rate() const { return explicit_rate_max; }
+  // the smallest a h of this rank's contacts in the last force evaluation
+  // (+inf without any): fix fiber/inertialess substep finds steps that
+  // end in an overlap they did not start in
+  double deepest_decay_gap() const { return deepest_ah; }
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -75,7 +79,7 @@ class PairFiberFriction : public Pair {
   // for the stiffness estimate of contacts; valid if have_mobility
   FiberNumerics::MobilityModel mobility;
   bool have_mobility;
-  double step_dt = 0.0, explicit_rate_max = 0.0;
+  double step_dt = 0.0, explicit_rate_max = 0.0, deepest_ah = 0.0;
 
   // contact stress (MODEL.md 5.4 term c) of the last force evaluation: the
   // contact virial sum over pairs of (x_i - x_j) F_ij (this rank's share) and

@@ -579,47 +579,28 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
 TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
 {
   // Two parallel rods (one segment each, b = 0.1, along the vorticity axis)
-  // sheared into each other with a stiff law (a = 200/b) at dt 0.25, from
-  // five offsets along x: the gap closes by up to 0.3 b per step, so a step
-  // can carry the pair into overlap, where a solve finds the contact far too
-  // fast for the step. Before, such a solve's plan of sub-steps was kept
-  // (never lengthened): at offset 0.63 the run ended with "would need more
-  // than 1000 sub-steps", although the sub-steps' own solves found the
-  // contact slow. Now a plan relaxes (a sub-step up to twice the last,
-  // judged by its solves and the next one's, taken again if too long) and a
-  // solve's speed is checked by the decision to sub-step. Measured: every
-  // offset runs through, 0-2 steps sub-stepped, at most 153 sub-steps in a
-  // step (offset 0.63, where a sub-step that ended in the overlap is taken
-  // again), z of the rods within 4.4e-3 of a dt 0.0005 reference (the
-  // collision moves each rod by ~0.02: without it, or with the rods passing
-  // through each other, z would be off by >= 0.02); b/10 is asked. (Whole
-  // steps at dt 0.25 end at offset 0.63 with an ERROR ("would move"): a
-  // whole step ends in an overlap there.) Two harder runs ended with that
-  // ERROR until the end of a step was judged too: at offset 0.55, dt 0.25,
-  // the last of a step's sub-steps ended in the overlap (now taken again in
-  // halves), at 0.65, dt 0.2, a whole step whose start and predictor were
-  // slow (now taken again in sub-steps); and at 0.65, dt 0.2, in a box ten
-  // times as long in x (no box flips, so no list rebuild at that step) the
-  // last sub-step, judged by the step's own solve after LAMMPS's force
-  // evaluation (taken again from there; 7.5e-3 off). The events depend on round-off:
-  // they happen in one run of the whole 8 strain units from the data below,
-  // written with the shortest decimal numbers of the state (run step by step,
-  // or from the numbers computed here, which differ in the 16th digit, the
-  // two trajectories miss them). z is then off by 7.3e-3 and 1.6e-3 (4.6e-3
-  // while the sub-step loop judged a last sub-step before a list rebuild by
-  // a solve of its own; 1.4e-2 and 1.5e-2 on the other trajectories); for
-  // them the test asks that they
-  // run through and that the collision is resolved, the error below the
-  // collision's displacement of the rods (0.027: rods that passed through
-  // each other would end at least that far off). Three more ended with the
-  // ERROR until a step could be taken again after a list rebuild within it
-  // (the step's start now moves with its atoms): whole steps that ended in
-  // the overlap at a rebuild, at offset 0.60, dt 0.3, and in the long box
-  // at 0.60, dt 0.25 and 0.64, dt 0.3 (one run from the data written with
-  // 17 digits; z then off by 2.7e-3, 1.6e-2 and 1.8e-4), and at 0.595, dt
-  // 0.3, where that rebuild flips the box (its tilt xz -30: 7.7e-3). Of the 66 runs of
-  // offsets 0.55-0.65 in steps of 0.01 at dt 0.2, 0.25, 0.3 in both boxes,
-  // 62 of the other 63 give the same numbers as before (bench/README.md).
+  // sheared into each other with a stiff law (a = 200/b) at whole steps of
+  // dt 0.2-0.3: the gap closes by up to 0.3 b per step, so a step can carry
+  // the pair from beyond the rows' range (a h >= 5) into overlap. What the
+  // sub-steps do with it, in turn: a plan relaxes (a sub-step up to twice the
+  // last, judged by its solves and the next one's; before, offset 0.63 ended
+  // with "more than 1000 sub-steps"); the end of a step is judged by the
+  // solve at its end (before, 0.55 at dt 0.25 and 0.65 at dt 0.2 ended with
+  // that ERROR), also after a list rebuild within the step, the step's start
+  // moving with its atoms (before, 0.60 at dt 0.3 and 0.25, 0.64 at 0.3 and
+  // 0.595 at 0.3, where the rebuild also flips the box, ended so); and a
+  // (sub-)step that ends in an overlap more than e e-folds deeper than the
+  // deepest contact at its start is taken again (an overshoot, which the
+  // e-folds of its start do not see: before, such runs went through with z
+  // up to 0.37 off, the rods pushed apart by the overlap, 10 of the 66 runs
+  // of offsets 0.55-0.65 by 0.01 at dt 0.2, 0.25, 0.3 in a cube and in a box
+  // ten times as long in x more than 1e-2 off; now all 66 are within 3.5e-3
+  // of a dt 0.0005 reference, bench/README.md). So every case here must end
+  // within b/10 of the reference (the collision moves each rod by ~0.027:
+  // rods that passed through each other would be off by more). The hard
+  // cases are one run of the whole 8 strain units, from the data below
+  // written with the shortest decimals or with 17 digits: the events that
+  // made them hard depend on the last digits of the state.
   const double b = 0.1, dz = 1.5 * b;
   const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
   struct Run {
@@ -665,7 +646,7 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
                         Case{0.65, 0.25, false, false}, Case{0.55, 0.25, true, false}, Case{0.65, 0.2, true, false},
                         Case{0.65, 0.2, true, true}, Case{0.60, 0.3, true, false, true},
                         Case{0.60, 0.25, true, true, true}, Case{0.64, 0.3, true, true, true},
-                        Case{0.595, 0.3, true, false, true}}) {
+                        Case{0.595, 0.3, true, false, true}, Case{0.62, 0.2, true, true, true}}) {
     const Run ref = run(c.dx, 0.0005, "", false, c.long_x),
               sub = run(c.dx, c.dt, " substep 2", c.hard && !c.digits17, c.long_x, c.hard);
     const double e = std::max(std::fabs(sub.z1 - ref.z1), std::fabs(sub.z2 - ref.z2));
@@ -674,7 +655,7 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
                 "(%g steps sub-stepped, %s %g sub-steps)\n", c.dx, c.long_x ? ", box 300 in x" : "", ref.z1, ref.z2,
                 c.dt, e, sub.substepped, c.hard ? "one run: not counted," : "at most", sub.most_substeps);
     EXPECT_GT(pushed, 0.015);    // the collision pushes the rods apart
-    EXPECT_LT(e, c.hard ? pushed : 0.1 * b);
+    EXPECT_LT(e, 0.1 * b);
   }
 }
 

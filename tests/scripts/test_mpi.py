@@ -159,11 +159,12 @@ def write_fibers(path, nl3=3):
 # two rods sheared into each other with a stiff law at whole steps of
 # dt gdot 0.2 and 0.25 (the two hard runs of the physics test
 # Friction.SubstepsRecoverFromStepsThatOvershootIntoOverlap): a whole step
-# (0.65, 0.2) and a step's last sub-step (0.55, 0.25) end in an overlap and
-# are taken again, judged by the solve at the step's end; at (0.60, 0.3) a
-# whole step ends in the overlap at a list rebuild (atoms change ranks) and
-# is taken again from the start that moved with them, at (0.595, 0.3) at a
-# rebuild that flips the box (the start follows the flip); the rods lie on
+# and a step's last sub-step end in an overlap (too fast, or overshooting
+# the deepest contact of their start) and are taken again, judged by the
+# solve at the step's end, at (0.65, 0.2), (0.60, 0.3) and (0.595, 0.3) at
+# list rebuilds within the step (atoms change ranks; the start moved with
+# them), at (0.65, 0.2) one that flips the box (the start follows the
+# flip); the rods lie on
 # the boundary between the ranks' sub-domains (x = 15). The state in the
 # shortest decimals, as in the physics test: the events depend on its last
 # digit
