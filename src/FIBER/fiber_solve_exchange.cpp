@@ -621,6 +621,9 @@ int FiberSolveExchange::pack_forward(int n, int *list, double *buf)
     return m;
   }
   if (sparse_forward) {
+    if (ghost_picks.next >= ghost_picks.picks.size())    // the swaps changed without a rebuild of the chains
+      error->one(FLERR, "Fix fiber/inertialess: the ghost communication has more swaps than when its ghosts were "
+                        "picked (internal error; please report it)");
     for (int i : ghost_picks.forward_swap()) {
       const int j = list[i];
       for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
