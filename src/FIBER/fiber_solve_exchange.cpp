@@ -620,22 +620,18 @@ int FiberSolveExchange::pack_forward(int n, int *list, double *buf)
     }
     return m;
   }
+  const auto put = [&](int j) {
+    for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
+    for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
+  };
   if (sparse_forward) {
     if (ghost_picks.next >= ghost_picks.picks.size())    // the swaps changed without a rebuild of the chains
       error->one(FLERR, "Fix fiber/inertialess: the ghost communication has more swaps than when its ghosts were "
                         "picked (internal error; please report it)");
-    for (int i : ghost_picks.forward_swap()) {
-      const int j = list[i];
-      for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
-      for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
-    }
+    for (int i : ghost_picks.forward_swap()) put(list[i]);
     return m;
   }
-  for (int i = 0; i < n; i++) {
-    const int j = list[i];
-    for (int k = 0; k < 3; k++) buf[m++] = f[j][k];
-    for (int k = 0; k < 3; k++) buf[m++] = torque[j][k];
-  }
+  for (int i = 0; i < n; i++) put(list[i]);
   return m;
 }
 
