@@ -209,7 +209,7 @@ class FixFiberInertialess : public Fix {
   double speed_parts(double move) const;
   void substep(double efolds, double min_parts = 1.0, bool for_drift = false, double t0 = 0.0);
   void restore_start(double frac);
-  void substep_forces();
+  void substep_forces(bool tally = false);    // tally: also the energy and virial of this step
   void check_substep_forces();
   void box_state(double *b) const;
   void set_box(double frac);

@@ -433,7 +433,7 @@ bool FixFiberInertialess::end_too_fast(double h, double start_deepest)
   dtv = update->dt;
   pair->set_step(0.0);
   defer_speed = true;
-  substep_forces();
+  substep_forces(true);
   solve_velocities(FiberNumerics::VelocitySolve::Stage::Full, false, false);
   defer_speed = false;
   double efolds, move, deepest;
@@ -465,16 +465,27 @@ void FixFiberInertialess::restore_start(double frac)
 }
 
 /* forces and torques at a sub-step's start: pair fiber/friction, the only
-   force style (init checks), evaluated again */
+   force style (init checks), evaluated again. With tally (an end of the
+   step that final_integrate took again) the energy and virial this step's
+   computes asked LAMMPS for are tallied again: those of the force
+   evaluation after initial_integrate belong to the end that was dropped */
 
-void FixFiberInertialess::substep_forces()
+void FixFiberInertialess::substep_forces(bool tally)
 {
   double **f = atom->f, **torque = atom->torque;
   comm->forward_comm();
   const int nclear = force->newton ? atom->nlocal + atom->nghost : atom->nlocal;
   for (int i = 0; i < nclear; i++)
     for (int k = 0; k < 3; k++) f[i][k] = torque[i][k] = 0.0;
-  pair->compute(0, 0);
+  int eflag = 0, vflag = 0;
+  if (tally) {    // the flags of Integrate::ev_set, from the steps update keeps
+    const bigint n = update->ntimestep;
+    if (update->eflag_global == n) eflag |= ENERGY_GLOBAL;
+    if (update->eflag_atom == n) eflag |= ENERGY_ATOM;
+    if (update->vflag_global == n) vflag |= force->newton_pair ? VIRIAL_FDOTR : VIRIAL_PAIR;
+    if (update->vflag_atom == n) vflag |= VIRIAL_ATOM;
+  }
+  pair->compute(eflag, vflag);
   if (force->newton) comm->reverse_comm();
 }
 

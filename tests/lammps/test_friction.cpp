@@ -576,6 +576,32 @@ TEST(Friction, SubstepsResolveACollisionAsSmallStepsDo)
   EXPECT_LT(e_sub, 0.5 * e_coarse);
 }
 
+/* the two rods of SubstepsRecoverFromStepsThatOvershootIntoOverlap, offset
+   dx in x, into L: sheared at whole steps of dt with the fix's options
+   substep (their state as its shortest decimals if shortest, in a box ten
+   times as long in x if long_x) */
+
+namespace {
+void overshooting_rods(Lammps &L, double dx, double dt, const std::string &substep, bool shortest, bool long_x)
+{
+  const double b = 0.1, dz = 1.5 * b;
+  const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
+  if (shortest)    // the same state, its numbers as their shortest decimals
+    write_data(tmp("overshoot.data"), 30.0,
+               {{1, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0 + dx, 15, 14.925},
+                {2, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0, 15, 15.075}});
+  else
+    write_data(tmp("overshoot.data"), 30.0,
+               {{1, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0 + dx, 15, 15 - 0.5 * dz},
+                {2, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0, 15, 15 + 0.5 * dz}});
+  L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("overshoot.data") +
+         (long_x ? "\nchange_box all x final 0 300" : "") +
+         "\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
+         "pair_coeff * * scaled 900 200 20\ntimestep " + std::to_string(dt) +
+         "\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0" + substep);
+}
+}    // namespace
+
 TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
 {
   // Two parallel rods (one segment each, b = 0.1, along the vorticity axis)
@@ -602,26 +628,13 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
   // written with the shortest decimals or with 17 digits: the events that
   // made them hard depend on the last digits of the state.
   const double b = 0.1, dz = 1.5 * b;
-  const std::vector<double> qy = quat_from_axis(0.0, 1.0, 0.0);
   struct Run {
     double z1 = 0, z2 = 0, substepped = 0, most_substeps = 0;
   };
   const auto run = [&](double dx, double dt, const std::string &substep, bool shortest = false,
                        bool long_x = false, bool one_run = false) {
-    if (shortest)    // the same state, its numbers as their shortest decimals
-      write_data(tmp("overshoot.data"), 30.0,
-                 {{1, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0 + dx, 15, 14.925},
-                  {2, 1, b, 1.0, 0.7071067811865475, -0.7071067811865475, 0, 0, 15.0, 15, 15.075}});
-    else
-      write_data(tmp("overshoot.data"), 30.0,
-                 {{1, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0 + dx, 15, 15 - 0.5 * dz},
-                  {2, 1, b, 1.0, qy[0], qy[1], qy[2], qy[3], 15.0, 15, 15 + 0.5 * dz}});
     Lammps L;
-    L.cmds("units lj\natom_style fiberseg\nread_data " + tmp("overshoot.data") +
-           (long_x ? "\nchange_box all x final 0 300" : "") +
-           "\ncomm_modify cutoff 11\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
-           "pair_coeff * * scaled 900 200 20\ntimestep " + std::to_string(dt) +
-           "\nfix flow all deform 1 xz erate 1.0 remap v\nfix move all fiber/inertialess eta0 1.0" + substep);
+    overshooting_rods(L, dx, dt, substep, shortest, long_x);
     Run r;
     const int n = static_cast<int>(std::lround(8.0 / dt));
     one_run = one_run || shortest || substep.empty();
@@ -656,6 +669,48 @@ TEST(Friction, SubstepsRecoverFromStepsThatOvershootIntoOverlap)
                 c.dt, e, sub.substepped, c.hard ? "one run: not counted," : "at most", sub.most_substeps);
     EXPECT_GT(pushed, 0.015);    // the collision pushes the rods apart
     EXPECT_LT(e, 0.1 * b);
+  }
+}
+
+TEST(Friction, AStepTakenAgainAtItsEndTalliesTheVirialOfItsEnd)
+{
+  // The two hard runs of SubstepsRecoverFromStepsThatOvershootIntoOverlap
+  // whose whole steps end in an overlap and are taken again after
+  // final_integrate's solve judged their end: LAMMPS tallied the pair
+  // virial (thermo's press) at the first end, the overlap (press 4e8
+  // against 4e-4 at offset 0.65). After each step (thermo tallies at a
+  // run's last step) the pair virial must be the one of the configuration
+  // the step ended at, evaluated again (bitwise: the same forces of the
+  // same state; before, the steps taken again were off by the overlap's
+  // forces). The evaluation again is the
+  // pair's own compute at the same state (the ghosts as the step's last
+  // force evaluation left them): 'run 0' is refused with 'scaled'
+  // coefficients.
+  struct Case {
+    double dx, dt;
+  };
+  for (const Case &c : {Case{0.55, 0.25}, Case{0.65, 0.2}}) {
+    Lammps L;
+    overshooting_rods(L, c.dx, c.dt, " substep 2", true, false);
+    const double *virial = L.lmp->force->pair->virial;
+    double late = 0.0, worst = 0.0, scale = 0.0;
+    const int n = static_cast<int>(std::lround(8.0 / c.dt));
+    for (int k = 0; k < n; k++) {
+      L.cmd(k == 0 ? "run 1" : "run 1 pre no post no");
+      if (output(L.fix("move"), FixFiberInertialess::SUBSTEP_LATE) > 0.0) late++;
+      const std::array<double, 6> tallied{virial[0], virial[1], virial[2], virial[3], virial[4], virial[5]};
+      L.lmp->force->pair->compute(0, LAMMPS_NS::VIRIAL_PAIR);
+      for (int j = 0; j < 6; j++) {
+        worst = std::max(worst, std::fabs(tallied[j] - virial[j]));
+        scale = std::max(scale, std::fabs(virial[j]));
+      }
+    }
+    std::printf("[ virial ] offset %g at dt %g: %g steps taken again after their predictor or end, largest "
+                "difference of the tallied pair virial from its evaluation at the step's end %.3e (largest "
+                "component %.3e)\n", c.dx, c.dt, late, worst, scale);
+    EXPECT_GT(late, 0.0);
+    EXPECT_GT(scale, 0.0);
+    EXPECT_EQ(worst, 0.0);
   }
 }
 
