@@ -19,14 +19,23 @@
 //      contacts against the direct solve over the same steps, beside the
 //      direct solve from positions moved by 1e-14 (what round-off does to
 //      this chaotic floc over those steps);
+//   1e. (alone: bench_floc timestep) the time step of a floc, accuracy
+//      against cost: the dense floc of 1c and the helix floc of part 1 at
+//      strain 10, each from one state with the studies' options (substep 2
+//      drift 5e-4), per dt gdot: eta_sp at the same 64 instants of strain
+//      0..2.048 against dt gdot 0.00025, the sticking contacts, the
+//      sub-stepped steps and the cost per strain unit, and eta_sp of the
+//      first solve (the same state at every dt); the helix floc also with
+//      mu_k = mu_s;
 //   2. with more than one rank (mpirun -np N): the floc after strain 10 and
 //      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
 //      on rank 0 alone and on all N ranks, in this run: the speed-up of the
 //      step and of its parts.
 // Needs the Python builder (python3 -m lammps_fiber.build).
-// Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone)]
+// Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone) | timestep (part 1e alone)]
 #include "bench_common.h"
 #include "fix.h"
+#include "fmt/format.h"
 #include "fix_fiber_inertialess.h"
 #include "modify.h"
 #include "timer.h"
@@ -204,6 +213,83 @@ void reuse_table(int steps, int repeats, MPI_Comm comm)
   std::printf("direct over reuse_factor 1e-12: %.2fx per step\n\n", best[0].seconds / best[4].seconds);
 }
 
+// part 1e: a floc from the data file 'data' at the time step dt (its
+// positions moved at random by up to 'moved' first), strain 0..SAMPLES * EVERY: eta_sp and
+// the sticking contacts at every EVERY of strain
+const int SAMPLES = 64;
+const double EVERY = 0.032;    // a whole number of steps at each dt below
+
+struct StepRun {
+  std::vector<double> eta, sticking;
+  double eta0 = 0, sliding0 = 0;    // of the solve at the start (the same state for every dt)
+  double seconds = 0, substepped = 0, steps = 0;
+};
+
+StepRun timestep_run(const std::string &data, const std::string &coeff, double dt, double moved, MPI_Comm comm)
+{
+  Instance L(comm);
+  L.cmds(scene(data, " substep 2 drift 5e-4"));
+  if (!coeff.empty()) L.cmd("pair_coeff * * " + coeff);
+  L.cmd("timestep " + std::to_string(dt));
+  // each atom by its own random vector (a translation of all of them alike
+  // is a symmetry of the sheared periodic box, not a perturbation)
+  if (moved > 0.0) L.cmd(fmt::format("displace_atoms all random {0} {0} {0} 4867 units box", moved));
+  L.cmd("compute s all stress/slenderbody");
+  L.cmd("variable eta equal c_s[7]");
+  L.cmd("variable stick equal f_move[5]");
+  L.cmd("variable slide equal f_move[6]");
+  const int every = static_cast<int>(std::lround(EVERY / dt)), steps = SAMPLES * every;
+  L.cmd("fix snap all vector " + std::to_string(every) + " v_eta v_stick v_slide");
+  StepRun r;
+  const double t0 = now();
+  L.cmd("run " + std::to_string(steps) + " post no");
+  r.seconds = now() - t0;
+  Fix *snap = L.lmp->modify->fix[L.lmp->modify->find_fix("snap")];
+  r.eta0 = snap->compute_array(0, 0);    // row 0: the start
+  r.sliding0 = snap->compute_array(0, 2);
+  for (int k = 1; k <= SAMPLES; k++) {
+    r.eta.push_back(snap->compute_array(k, 0));
+    r.sticking.push_back(snap->compute_array(k, 1));
+  }
+  auto *move = L.lmp->modify->fix[L.lmp->modify->find_fix("move")];
+  r.substepped = move->compute_vector(FixFiberInertialess::SUBSTEPPED - 1);
+  r.steps = steps;
+  return r;
+}
+
+void timestep_table(const char *name, const std::string &data, const std::string &coeff, MPI_Comm comm)
+{
+  struct Variant {
+    double dt, moved;
+  };
+  const Variant variants[] = {{0.00025, 0.0}, {0.0005, 0.0}, {0.001, 0.0}, {0.002, 0.0}, {0.004, 0.0},
+                              {0.004, 1e-14}, {0.004, 1e-8}, {0.008, 0.0}, {0.016, 0.0}};
+  std::vector<StepRun> runs;
+  for (const Variant &v : variants) runs.push_back(timestep_run(data, coeff, v.dt, v.moved, comm));
+  const StepRun &ref = runs[0];
+  double ref_mean = 0;
+  for (double e : ref.eta) ref_mean += e / SAMPLES;
+  std::printf("# 1e. %s, substep 2 drift 5e-4: eta_sp at %d instants of strain 0..%.3f from one state against dt "
+              "gdot 0.00025 (mean %.6g)\n| dt gdot | eta_sp of the first solve (sliding contacts) | mean eta_sp | rel. "
+              "error of the mean | largest rel. error of eta_sp | largest error of the sticking count | sub-stepped "
+              "steps | s per strain unit | strain 1500 min |\n|---|---|---|---|---|---|---|---|---|\n", name, SAMPLES, SAMPLES * EVERY, ref_mean);
+  for (size_t v = 0; v < runs.size(); v++) {
+    const StepRun &r = runs[v];
+    double mean = 0, worst = 0, stick = 0;
+    for (int k = 0; k < SAMPLES; k++) {
+      mean += r.eta[k] / SAMPLES;
+      worst = std::max(worst, std::fabs(r.eta[k] - ref.eta[k]) / std::fabs(ref.eta[k]));
+      stick = std::max(stick, std::fabs(r.sticking[k] - ref.sticking[k]));
+    }
+    const double per_strain = r.seconds / (SAMPLES * EVERY);
+    const std::string moved = variants[v].moved > 0.0 ? fmt::format(", positions moved at random by {:g}", variants[v].moved) : "";
+    std::printf("| %g%s | %.6g (%.0f) | %.6g | %.1e | %.1e | %.0f | %.0f of %.0f | %.2f | %.0f |\n", variants[v].dt,
+                moved.c_str(), r.eta0, r.sliding0, mean, std::fabs(mean - ref_mean) / ref_mean,
+                worst, stick, r.substepped, r.steps, per_strain, 1500.0 * per_strain / 60.0);
+  }
+  std::printf("\n");
+}
+
 // part 2: a scene after 'warm' steps, 'steps' more, on the ranks of comm
 Block ranks_run(const std::string &data, int warm, int steps, int block, MPI_Comm comm)
 {
@@ -239,6 +325,23 @@ int main(int argc, char **argv)
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
   if (argc > 1 && std::strcmp(argv[1], "reuse") == 0) {    // part 1d alone
     if (me == 0) reuse_table(200, 3, MPI_COMM_SELF);
+    MPI_Finalize();
+    return 0;
+  }
+  if (argc > 1 && std::strcmp(argv[1], "timestep") == 0) {    // part 1e alone
+    if (me == 0) {
+      timestep_table("the Fig. 5 theta_eq 0.6 floc at strain 1500 (part 1c)",
+                     std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data", "", MPI_COMM_SELF);
+      // the helix floc of part 1, grown to strain 10 with the same options
+      Instance G(MPI_COMM_SELF);
+      G.cmds(scene(build("helix", 2, 0.8, 0.7), " substep 2 drift 5e-4"));
+      G.cmd("run 2500 post no");
+      G.cmd("write_data /tmp/bench_floc_helix10.data");
+      timestep_table("the helix floc of part 1 at strain 10", "/tmp/bench_floc_helix10.data", "", MPI_COMM_SELF);
+      // the same with mu_k = mu_s: no stick-slip hysteresis
+      timestep_table("the same helix floc with mu_k = mu_s = 20", "/tmp/bench_floc_helix10.data", "scaled 900 20 20 20",
+                     MPI_COMM_SELF);
+    }
     MPI_Finalize();
     return 0;
   }
