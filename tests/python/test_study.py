@@ -160,6 +160,32 @@ def test_a_figure_finds_the_other_sub_step_setting_beside_it():
 
 
 @test
+def test_another_time_step_is_a_variant_of_its_own():
+    # a run at another dt writes its own points, CSV and figure (a run into
+    # the same --out must not replace the default step's kept points), and
+    # a figure beside it labels it with its step
+    from lammps_fiber.study import fig6, fig12
+    from lammps_fiber.study.base import Options
+    cases = [(fig6.STUDY, Options(substep=2.0, drift=5e-4), "fig6_substep2_drift0.0005"),
+             (fig6.STUDY, Options(substep=2.0, drift=5e-4, dt=0.004), "fig6_substep2_drift0.0005"),
+             (fig6.STUDY, Options(substep=2.0, drift=5e-4, dt=0.008), "fig6_substep2_drift0.0005_dt0.008"),
+             (fig6.STUDY, Options(dt=0.002, friction="gap"), "fig6_friction_gap_dt0.002"),
+             (fig12.STUDY, Options(dt=0.01), "fig12"), (fig12.STUDY, Options(dt=0.004), "fig12_dt0.004")]
+    for study, opts, want in cases:
+        got = study.tag(opts)
+        check(f"{study.name} with dt {opts.dt}: tag {want}", got == want, got)
+    out = os.path.join(TMP, "dt_variants")
+    cols = ["mu_s", "eta_sp"]
+    write_csv(os.path.join(out, "fig5_substep2.csv"), cols, [{"mu_s": 20.0, "eta_sp": 1.5}],
+              ["sub-steps: fix fiber/inertialess substep 2"])
+    write_csv(os.path.join(out, "fig5_substep2_dt0.008.csv"), cols, [{"mu_s": 20.0, "eta_sp": 1.4}],
+              ["sub-steps: fix fiber/inertialess substep 2"])
+    a = sub_step_variants(os.path.join(out, "fig5_substep2.png"), "fig5")
+    check("the default step's figure labels the other step's table with it",
+          a == [("substep 2, dt gdot 0.008", [{"mu_s": 20.0, "eta_sp": 1.4}])], repr(a))
+
+
+@test
 def test_a_gap_range_figure_finds_the_default_range_table_of_its_sub_step_setting():
     from lammps_fiber.study import fig6
     from lammps_fiber.study.base import Options

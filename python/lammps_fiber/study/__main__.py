@@ -49,7 +49,8 @@ def _parser():
     ap.add_argument("--seeds", type=int, help="random configurations per point (default: the "
                                               "study's; --quick: 1)")
     ap.add_argument("--dt", type=float,
-                    help=f"time step dt gdot (default {DEFAULT_DT:g} for suspensions, 0.01 for fig12)")
+                    help=f"time step dt gdot (default {DEFAULT_DT:g} for suspensions, 0.01 for fig12); "
+                         "another step writes FIG..._dtDT.*, beside the default's")
     ap.add_argument("--friction-range", dest="friction", choices=FRICTION_RANGES, default="loaded",
                     help="which contacts have friction rows: 'loaded' (a h < 5, the pair style's "
                          "default) or 'gap' (friction out to the gap cutoff h_c = b); fig4 and "

@@ -2,7 +2,7 @@
 """What every study shares: its options, the Study interface the figures
 implement, and helpers to make the suspension points of a figure."""
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .point import Point
 from .scene import FRICTION_RANGES, SuspensionScene
@@ -93,12 +93,15 @@ class Study:
 
     def tag(self, opts):
         """Output name: FIG, with _friction_gap for friction out to the gap
-        cutoff, _substep<E> for sub-steps (--substep E) and _drift<D> for
-        their joint-drift bound (--drift D): each variant has its own
+        cutoff, _substep<E> for sub-steps (--substep E), _drift<D> for
+        their joint-drift bound (--drift D) and _dt<DT> for a time step
+        other than the study's default (--dt DT): each variant has its own
         points, CSV and figure beside the others."""
+        default_dt = self.dt(replace(opts, dt=None))
         return (self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
                 + (f"_substep{opts.substep:g}" if opts.substep else "")
-                + (f"_drift{opts.drift:g}" if opts.drift else ""))
+                + (f"_drift{opts.drift:g}" if opts.drift else "")
+                + (f"_dt{opts.dt:g}" if opts.dt is not None and opts.dt != default_dt else ""))
 
     def checkpoint(self, opts):
         if opts.checkpoint is not None:

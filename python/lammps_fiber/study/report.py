@@ -7,6 +7,7 @@ quoted numbers."""
 import csv
 import math
 import os
+import re
 import subprocess
 
 import numpy as np
@@ -85,6 +86,9 @@ def sub_step_variants(png_path, name):
         # tables written before --substep existed have no such line: whole steps
         line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: none")
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
+        dt = re.search(r"_dt([0-9.e+-]+)$", tag)    # another time step (--dt): say which
+        if dt:
+            label += f", dt gdot {dt.group(1)}"
         found.append((label, _numbers(rows)))
     return found
 
