@@ -35,8 +35,8 @@
 // Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone) | timestep (part 1e alone)]
 #include "bench_common.h"
 #include "fix.h"
-#include "fmt/format.h"
 #include "fix_fiber_inertialess.h"
+#include "fmt/format.h"
 #include "modify.h"
 #include "timer.h"
 #include "update.h"
@@ -141,6 +141,15 @@ void print(const Block &b)
               b.clusters, 1e3 * b.cluster, 1e3 * b.step);
 }
 
+// the variables eta (eta_sp of compute stress/slenderbody) and stick (the
+// sticking contacts of fix move) that parts 1d and 1e sample
+void probe_eta_and_sticking(Instance &L)
+{
+  L.cmd("compute s all stress/slenderbody");
+  L.cmd("variable eta equal c_s[7]");
+  L.cmd("variable stick equal f_move[5]");
+}
+
 // part 1d: one variant of the dense floc, 'steps' steps in chunks of 10:
 // eta_sp and the sticking contacts after each chunk, the means of the step's
 // last solve's factorisations and iterations, the wall time
@@ -154,9 +163,7 @@ ReuseRun reuse_run(const std::string &reuse, bool moved, int steps, MPI_Comm com
   Instance L(comm);
   L.cmds(scene(std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data", " substep 2 reuse_factor " + reuse));
   if (moved) L.cmd("displace_atoms all move 1e-14 0 0 units box");
-  L.cmd("compute s all stress/slenderbody");
-  L.cmd("variable eta equal c_s[7]");
-  L.cmd("variable stick equal f_move[5]");
+  probe_eta_and_sticking(L);
   L.cmd("fix solves all ave/time 1 10 10 f_move[19] f_move[20]");
   L.cmd("fix snap all ave/time 10 1 10 v_eta v_stick");
   Fix *solves = L.lmp->modify->fix[L.lmp->modify->find_fix("solves")];
@@ -214,8 +221,8 @@ void reuse_table(int steps, int repeats, MPI_Comm comm)
 }
 
 // part 1e: a floc from the data file 'data' at the time step dt (its
-// positions moved at random by up to 'moved' first), strain 0..SAMPLES * EVERY: eta_sp and
-// the sticking contacts at every EVERY of strain
+// positions moved at random by up to 'moved' first), strain 0..SAMPLES *
+// EVERY: eta_sp and the sticking contacts at every EVERY of strain
 const int SAMPLES = 64;
 const double EVERY = 0.032;    // a whole number of steps at each dt below
 
@@ -234,9 +241,7 @@ StepRun timestep_run(const std::string &data, const std::string &coeff, double d
   // each atom by its own random vector (a translation of all of them alike
   // is a symmetry of the sheared periodic box, not a perturbation)
   if (moved > 0.0) L.cmd(fmt::format("displace_atoms all random {0} {0} {0} 4867 units box", moved));
-  L.cmd("compute s all stress/slenderbody");
-  L.cmd("variable eta equal c_s[7]");
-  L.cmd("variable stick equal f_move[5]");
+  probe_eta_and_sticking(L);
   L.cmd("variable slide equal f_move[6]");
   const int every = static_cast<int>(std::lround(EVERY / dt)), steps = SAMPLES * every;
   L.cmd("fix snap all vector " + std::to_string(every) + " v_eta v_stick v_slide");
@@ -272,7 +277,8 @@ void timestep_table(const char *name, const std::string &data, const std::string
   std::printf("# 1e. %s, substep 2 drift 5e-4: eta_sp at %d instants of strain 0..%.3f from one state against dt "
               "gdot 0.00025 (mean %.6g)\n| dt gdot | eta_sp of the first solve (sliding contacts) | mean eta_sp | rel. "
               "error of the mean | largest rel. error of eta_sp | largest error of the sticking count | sub-stepped "
-              "steps | s per strain unit | strain 1500 min |\n|---|---|---|---|---|---|---|---|---|\n", name, SAMPLES, SAMPLES * EVERY, ref_mean);
+              "steps | s per strain unit | strain 1500 min |\n|---|---|---|---|---|---|---|---|---|\n",
+              name, SAMPLES, SAMPLES * EVERY, ref_mean);
   for (size_t v = 0; v < runs.size(); v++) {
     const StepRun &r = runs[v];
     double mean = 0, worst = 0, stick = 0;
@@ -282,7 +288,8 @@ void timestep_table(const char *name, const std::string &data, const std::string
       stick = std::max(stick, std::fabs(r.sticking[k] - ref.sticking[k]));
     }
     const double per_strain = r.seconds / (SAMPLES * EVERY);
-    const std::string moved = variants[v].moved > 0.0 ? fmt::format(", positions moved at random by {:g}", variants[v].moved) : "";
+    const std::string moved =
+        variants[v].moved > 0.0 ? fmt::format(", positions moved at random by {:g}", variants[v].moved) : "";
     std::printf("| %g%s | %.6g (%.0f) | %.6g | %.1e | %.1e | %.0f | %.0f of %.0f | %.2f | %.0f |\n", variants[v].dt,
                 moved.c_str(), r.eta0, r.sliding0, mean, std::fabs(mean - ref_mean) / ref_mean,
                 worst, stick, r.substepped, r.steps, per_strain, 1500.0 * per_strain / 60.0);

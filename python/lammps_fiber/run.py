@@ -111,20 +111,22 @@ def run_input(input_file, variables, log, exe=None, timeout=3600, progress=None)
         args += ["-var", k, str(v)]
     stop = threading.Event()
     watcher = None
+    step_of = None    # the run's current step, for the watcher and the final show
 
     def watch(current_step):
-        nonlocal watcher
+        nonlocal watcher, step_of
+        step_of = current_step
         if progress is not None and progress.enabled:
             watcher = threading.Thread(target=_watch, args=(progress, current_step, stop), daemon=True)
             watcher.start()
 
-    def finish(current_step):
+    def finish():
         # the step the run ended at, shown once more: a run shorter than one
         # update still reports its strain
         if watcher is not None:
             stop.set()
             watcher.join()
-            step = current_step()
+            step = step_of()
             if step is not None:
                 progress.show(step)
 
@@ -136,7 +138,7 @@ def run_input(input_file, variables, log, exe=None, timeout=3600, progress=None)
                          f"give --exe PATH")
             watch(lambda: last_thermo_step(log))
             subprocess.run([path, "-in", input_file] + args, check=True, timeout=timeout)
-            finish(lambda: last_thermo_step(log))
+            finish()
         else:
             L = lammps(cmdargs=args)
             # the step counter itself, read while L.file runs (ctypes releases the GIL)
@@ -145,7 +147,7 @@ def run_input(input_file, variables, log, exe=None, timeout=3600, progress=None)
             counter = ctypes.c_int64.from_address(ptr) if ptr else None
             watch(lambda: counter.value if counter is not None else None)
             L.file(input_file)
-            finish(lambda: counter.value if counter is not None else None)    # before close frees the counter
+            finish()    # before close frees the counter
             L.close()
     finally:
         stop.set()

@@ -682,10 +682,9 @@ TEST(Friction, AStepTakenAgainAtItsEndTalliesTheVirialOfItsEnd)
   // run's last step) the pair virial must be the one of the configuration
   // the step ended at, evaluated again (bitwise: the same forces of the
   // same state; before, the steps taken again were off by the overlap's
-  // forces). The evaluation again is the
-  // pair's own compute at the same state (the ghosts as the step's last
-  // force evaluation left them): 'run 0' is refused with 'scaled'
-  // coefficients.
+  // forces). The evaluation again is the pair's own compute at the same
+  // state (the ghosts as the step's last force evaluation left them):
+  // 'run 0' is refused with 'scaled' coefficients.
   struct Case {
     double dx, dt;
   };
