@@ -61,6 +61,7 @@ struct ClusterSolver::SchurWork {
   std::vector<int> start, at, by_row, by_column;    // workspace of assemble (at: of set_order too)
   std::vector<int> dest;                            // entry of Px of each contribution, in the order added
   std::vector<unsigned long long> kept_ij;          // the positions of the last assembly, in that order
+  std::vector<int> signature, assembled_signature;  // of the pattern (order_schur): now, at the last assembly
   static unsigned long long pack(const Entry &e)
   {
     return static_cast<unsigned long long>(static_cast<unsigned>(e.i)) << 32 | static_cast<unsigned>(e.j);
@@ -558,14 +559,15 @@ void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
    triplets (and a sparse factorisation per pass) for flocs
 ------------------------------------------------------------------------- */
 
-void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
+/* the sparse path's order first: S's pattern follows from the contacts'
+   fibers (and their rows), so it is known before S; true if it is the
+   pattern of the last assembly of this workspace */
+
+bool ClusterSolver::order_schur(const std::vector<ClusterContact> &contacts)
 {
   const int nr = static_cast<int>(rows.size());
-  const bool sparse_S = nr > schur_dense_max;
   auto &SW = *schur;
-  SW.t.clear();
-  if (sparse_S) {
-    // the order first: S's pattern follows from the contacts' fibers
+  {
     const int nc = static_cast<int>(contacts.size());
     SW.nr = nr;
     SW.friction_row.resize(nr);
@@ -586,9 +588,22 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
       contact_group[2 * c + 1] = has_rows ? group(contacts[c].b) : -1;
     }
     SW.set_order(nc, contact_group);
-  } else {
-    S.assign(static_cast<size_t>(nr) * nr, 0.0);
+    // the pattern's signature: which groups each contact joins, its rows
+    SW.signature.assign({nr, static_cast<int>(body.size()), nchains});
+    SW.signature.insert(SW.signature.end(), contact_group.begin(), contact_group.end());
+    SW.signature.insert(SW.signature.end(), SW.row_start.begin(), SW.row_start.end());
   }
+  return SW.signature == SW.assembled_signature;
+}
+
+void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
+{
+  const int nr = static_cast<int>(rows.size());
+  const bool sparse_S = nr > schur_dense_max;
+  auto &SW = *schur;
+  schur_built = true;
+  SW.t.clear();
+  if (!sparse_S) S.assign(static_cast<size_t>(nr) * nr, 0.0);
   auto add = [&](int r, int q, double v) {    // lower triangle r >= q
     if (r < q) std::swap(r, q);
     if (sparse_S) SW.add(r, q, v);
@@ -653,7 +668,10 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
       }
     }
   }
-  if (sparse_S) SW.assemble();
+  if (sparse_S) {
+    SW.assemble();
+    SW.assembled_signature = SW.signature;
+  }
 }
 
 /* known forces: explicit hinges, kinetic forces of sliding contacts, and
@@ -729,6 +747,14 @@ bool ClusterSolver::solve_active(int na)
     }
     return true;
   }
+  // not built yet (the passes may iterate on the kept factor): try that
+  // first, else build S now
+  const bool tried = !schur_built;
+  if (!schur_built) {
+    if (solve_on_kept_factor(n)) return true;
+    set_couplings(*contacts_now);
+    build_schur(*contacts_now);
+  }
   // S over all rows, the inactive ones as identity rows
   SW.Ax.resize(SW.Px.size());
   for (int k = 0; k < nr; k++) {
@@ -739,7 +765,7 @@ bool ClusterSolver::solve_active(int na)
     }
     if (!on) SW.Ax[SW.Pp[k + 1] - 1] = 1.0;    // the diagonal: the last entry of each column
   }
-  if (solve_on_kept_factor(n)) return true;
+  if (!tried && solve_on_kept_factor(n)) return true;
   // S_AA itself first: where no active row's pivot falls below PIVOT_MIN of
   // its diagonal (no contact row depends on the others), its factor solves
   // the rows to round-off, better than the regularised one would after its
@@ -786,16 +812,24 @@ bool ClusterSolver::solve_active(int na)
    since the factor than half of that, or for a while after failed tries;
    false: factorise */
 
-bool ClusterSolver::solve_on_kept_factor(int n)
+int ClusterSolver::kept_factor_limit() const
 {
-  auto &SW = *schur;
-  if (reuse_tolerance <= 0.0 || SW.key <= 0 || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return false;
+  const auto &SW = *schur;
+  const int n = static_cast<int>(rows.size());
+  if (reuse_tolerance <= 0.0 || SW.key <= 0 || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return -1;
   const double iteration = 2.0 * SW.chol.factor_nonzeros() + 2.0 * SW.Pp[n] + 10.0 * n;
   const int limit = static_cast<int>(SW.chol.factor_multiply_adds() / (reuse_break_even * iteration));
   // below MIN_ITERATIONS it rarely pays: the helices' floc at mu_s 5 (its
   // contacts sliding, so S moves more per step), limit ~3, failed in 197 of
   // 207 tries, and a solve near the break-even saves nothing
-  if (limit < MIN_ITERATIONS || 2 * SW.cg_last > limit) return false;
+  return limit < MIN_ITERATIONS || 2 * SW.cg_last > limit ? -1 : limit;
+}
+
+bool ClusterSolver::solve_on_kept_factor(int n)
+{
+  auto &SW = *schur;
+  const int limit = kept_factor_limit();
+  if (limit < 0) return false;
   if (SW.skip > 0) {    // the last tries failed: back off, 1, 2, 4 ... 1024 passes
     SW.skip--;
     return false;
@@ -808,6 +842,10 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   for (int k = 0; k < n; k++) changed += SW.active[k] != SW.factor_active[k];
   if (changed > limit / 2) return false;
   const auto times = [&](const double *u, double *out) {
+    if (!schur_built) {    // S itself, through the bodies
+      schur_times_through_bodies(u, out);
+      return;
+    }
     SW.active_times(u, out);    // S with the inactive rows as identity rows, plus the regularisation
     for (int k = 0; k < n; k++) out[k] -= reg_active[k] * u[k];
   };
@@ -826,6 +864,41 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   cg_iterations += it;
   SW.cg_last = it;
   return true;
+}
+
+/* S x over the active rows by positions, the inactive ones as identity
+   rows, without S: the rows' forces on the bodies u = M J_c^T x, the joints
+   that they load, y_K = W_K^-1 J_K u, and the rows of what moves,
+   J_c (u - M J_K^T y_K) + C_c x (S = J_c M J_c^T + C_c - B^T W_jj^-1 B,
+   B = J_j M J_c^T) */
+
+void ClusterSolver::schur_times_through_bodies(const double *x, double *out) const
+{
+  const auto &SW = *schur;
+  const int nr = static_cast<int>(rows.size()), nb = static_cast<int>(body.size());
+  const std::vector<ClusterContact> &contacts = *contacts_now;
+  free_g.assign(nb, Vec6::Zero());
+  for (int r = 0; r < nr; r++)
+    if (SW.active[SW.rank[r]]) add_row_force(r, contacts, x[SW.rank[r]], free_g);
+  mobility_times(free_g, free_u);
+  std::fill(free_g.begin(), free_g.end(), Vec6::Zero());
+  free_y.resize(zJ.size());
+  for (int K = 0; K < nchains; K++) {
+    if (!chain_has_rows[K]) continue;
+    double *y = &free_y[chains[K]->off];
+    chain_rows(K, free_u, y);
+    chains[K]->solve(y);
+    add_chain_forces(K, y, free_g);
+  }
+  for (int s = 0; s < nb; s++) {
+    const ClusterBody &B = *body[s];
+    free_u[s].head<3>() -= axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, free_g[s].head<3>());
+    free_u[s].tail<3>() -= axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, free_g[s].tail<3>());
+  }
+  for (int r = 0; r < nr; r++) {
+    const int k = SW.rank[r];
+    out[k] = SW.active[k] ? row_times(r, contacts, free_u) + rows[r].compliance * x[k] : x[k];
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -925,7 +998,7 @@ void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contact
   for (int K = 0; K < nchains; K++) {
     const Chain &c = *chains[K];
     double *l = &lamJ[c.off];
-    if (chain_couplings[K].empty()) {
+    if (!chain_has_rows[K]) {
       std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
     } else {
       chain_rows(K, V, l);
@@ -971,6 +1044,7 @@ double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
 void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
 {
   if (out.ok) out.residual = residual(contacts);
+  out.schur_builds = schur_built ? 1 : 0;
   out.factorisations = factorisations;
   out.cg_iterations = cg_iterations;
   const int nb = static_cast<int>(body.size()), nc = static_cast<int>(contacts.size());
@@ -1027,8 +1101,19 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   }
   set_rows(contacts);
   select_schur(key);
-  set_couplings(contacts);
-  build_schur(contacts);
+  contacts_now = &contacts;
+  chain_has_rows.assign(nchains, 0);
+  for (const Row &R : rows)
+    for (const int s : {contacts[R.contact].a, contacts[R.contact].b})
+      if (body_chain[s] >= 0) chain_has_rows[body_chain[s]] = 1;
+  // S is built now unless the passes may iterate on a kept factor of the
+  // same pattern: then the first pass that factorises builds it
+  schur_built = false;
+  const bool same_pattern = static_cast<int>(rows.size()) > schur_dense_max && order_schur(contacts);
+  if (!same_pattern || kept_factor_limit() < MIN_ITERATIONS || schur->skip > 0) {
+    set_couplings(contacts);
+    build_schur(contacts);
+  }
   known_changed = true;
   for (int pass = 0; pass <= 2 * nc; pass++) {
     out.iterations = pass + 1;

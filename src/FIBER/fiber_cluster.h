@@ -85,6 +85,7 @@ struct ClusterResult {
   int iterations = 0;                     // active-set passes
   int factorisations = 0;                 // sparse factorisations of S (large clusters)
   int cg_iterations = 0;                  // conjugate-gradient iterations on a kept factor (reuse_tolerance)
+  int schur_builds = 0;                   // 0: every pass iterated on a kept factor without building S
   double residual = 0.0;                  // largest violation of the solved rows
   bool ok = true;                         // false: W was not positive definite (or joints not chains)
 };
@@ -118,7 +119,11 @@ struct ClusterResult {
 // contacts in the same order) is solved by conjugate gradients on the
 // active rows, preconditioned by that factor (fiber_conjugate_gradients.h),
 // to a relative residual of reuse_tolerance, while the iterations cost less
-// than a new factorisation; else it factorises again.
+// than a new factorisation; else it factorises again. Such a solve does not
+// build S: while the pattern of S is that of its last assembly and a kept
+// factor may be iterated on, the products with S are taken through the
+// bodies (J_c^T, M, the chains' joint solves, J_c), and S is built only if
+// a pass has to factorise after all.
 class ClusterSolver {
  public:
   // start: the active set to begin with (default: every friction contact
@@ -177,7 +182,10 @@ class ClusterSolver {
   bool factor_chains(const std::vector<ClusterBody> &bodies, const std::vector<ClusterJoint> &joints);
   void set_rows(const std::vector<ClusterContact> &contacts);
   void set_couplings(const std::vector<ClusterContact> &contacts);
+  bool order_schur(const std::vector<ClusterContact> &contacts);    // true: the pattern of the last assembly
   void build_schur(const std::vector<ClusterContact> &contacts);
+  int kept_factor_limit() const;    // iterations a kept factor may take (< MIN_ITERATIONS: do not try)
+  void schur_times_through_bodies(const double *x, double *out) const;    // S x by positions (sparse path)
   bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
   void constraint_forces(const std::vector<ClusterContact> &contacts);
   double residual(const std::vector<ClusterContact> &contacts);
@@ -196,6 +204,11 @@ class ClusterSolver {
   void select_schur(long long key);
 
   SchurWork *schur;                   // that of this call: one of schurs
+  const std::vector<ClusterContact> *contacts_now = nullptr;    // of this call
+  bool schur_built = false;           // S (the couplings, its values) built in this call
+  std::vector<char> chain_has_rows;   // chains that a contact row couples to
+  mutable std::vector<Vec6> free_g, free_u;    // schur_times_through_bodies
+  mutable std::vector<double> free_y;
   std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
   unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
   int factorisations = 0, cg_iterations = 0;    // of this call

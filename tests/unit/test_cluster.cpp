@@ -467,7 +467,9 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
     } else {
       EXPECT_EQ(rk.factorisations, 0) << shift;
       EXPECT_GT(rk.cg_iterations, 0) << shift;
+      EXPECT_EQ(rk.schur_builds, 0) << shift << ": the products with S through the bodies";
     }
+    EXPECT_EQ(rf.schur_builds, 1);
     EXPECT_EQ(rk.iterations, rf.iterations);
     for (size_t s = 0; s < raft.bodies.size(); s++) {
       EXPECT_LT((rk.Fc[s] - rf.Fc[s]).norm(), 1e-9 * (1 + rf.Fc[s].norm())) << shift << " " << s;
@@ -475,6 +477,32 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
     }
     for (size_t c = 0; c < raft.contacts.size(); c++) EXPECT_EQ(rk.contacts[c].stick, rf.contacts[c].stick);
     EXPECT_LT(rk.residual, 1e-9);
+  }
+}
+
+TEST(Cluster, KeptFactorThatFailsBuildsSAndFactorises)
+{
+  // iterations that cannot reach their tolerance (1e-30) in the limit: the
+  // pass builds S after all and factorises it, bit for bit as a fresh solver
+  const AmbientFlow flow = shear_flow();
+  ClusterSolver reuse;
+  iterate_on_kept_factors(reuse);
+  reuse.reuse_tolerance = 1e-30;
+  for (const double shift : {0.0, 0.002}) {
+    const ChainRaft raft(shift);
+    ClusterSolver fresh;
+    fresh.schur_dense_max = 0;
+    ClusterResult rk, rf;
+    reuse.solve(flow, raft.bodies, raft.joints, raft.contacts, rk, nullptr, 7);
+    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    ASSERT_TRUE(rk.ok && rf.ok);
+    EXPECT_EQ(rk.schur_builds, 1) << shift;
+    EXPECT_EQ(rk.cg_iterations, 0) << shift << ": a failed try counts no iterations";
+    EXPECT_EQ(rk.factorisations, rf.factorisations) << shift;
+    for (size_t s = 0; s < raft.bodies.size(); s++) {
+      EXPECT_EQ(rk.Fc[s], rf.Fc[s]) << shift << " " << s;
+      EXPECT_EQ(rk.Tc[s], rf.Tc[s]) << shift << " " << s;
+    }
   }
 }
 
