@@ -806,7 +806,8 @@ bool ClusterSolver::solve_active(int na)
 /* the sparse pass on the factor kept from an earlier pass of this cluster
    (the same pattern of S): conjugate gradients on the active rows, S_AA
    itself (no regularisation), preconditioned by that factor restricted to
-   them; its iterations limited to what a factorisation costs, and not
+   them; its iterations limited to what a factorisation and building S
+   cost, and not
    tried when the last solve on this factor took more than half of that
    (the factor has aged: factorise again), when more rows changed activity
    since the factor than half of that, or for a while after failed tries;
@@ -818,11 +819,18 @@ int ClusterSolver::kept_factor_limit() const
   const int n = static_cast<int>(rows.size());
   if (reuse_tolerance <= 0.0 || SW.key <= 0 || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return -1;
   const double iteration = 2.0 * SW.chol.factor_nonzeros() + 2.0 * SW.Pp[n] + 10.0 * n;
-  const int limit = static_cast<int>(SW.chol.factor_multiply_adds() / (reuse_break_even * iteration));
+  const double factorisation = SW.chol.factor_multiply_adds() / reuse_break_even;
   // below MIN_ITERATIONS it rarely pays: the helices' floc at mu_s 5 (its
   // contacts sliding, so S moves more per step), limit ~3, failed in 197 of
   // 207 tries, and a solve near the break-even saves nothing
-  return limit < MIN_ITERATIONS || 2 * SW.cg_last > limit ? -1 : limit;
+  if (factorisation < MIN_ITERATIONS * iteration) return -1;
+  // a solve that only iterates also saves building S: one weighted dot
+  // along its fiber's joint rows per contribution of the joint terms (the
+  // contributions of the last assembly of this pattern)
+  const double rows_per_chain = nchains > 0 ? static_cast<double>(zJ.size()) / nchains : 0.0;
+  const double build = 2.0 * rows_per_chain * static_cast<double>(SW.kept_ij.size());
+  const int limit = static_cast<int>((factorisation + build) / iteration);
+  return 2 * SW.cg_last > limit ? -1 : limit;
 }
 
 bool ClusterSolver::solve_on_kept_factor(int n)
