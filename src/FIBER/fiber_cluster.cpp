@@ -1118,7 +1118,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   // same pattern: then the first pass that factorises builds it
   schur_built = false;
   const bool same_pattern = static_cast<int>(rows.size()) > schur_dense_max && order_schur(contacts);
-  if (!same_pattern || kept_factor_limit() < MIN_ITERATIONS || schur->skip > 0) {
+  if (!same_pattern || kept_factor_limit() < 0 || schur->skip > 0) {
     set_couplings(contacts);
     build_schur(contacts);
   }

@@ -184,7 +184,7 @@ class ClusterSolver {
   void set_couplings(const std::vector<ClusterContact> &contacts);
   bool order_schur(const std::vector<ClusterContact> &contacts);    // true: the pattern of the last assembly
   void build_schur(const std::vector<ClusterContact> &contacts);
-  int kept_factor_limit() const;    // iterations a kept factor may take (< MIN_ITERATIONS: do not try)
+  int kept_factor_limit() const;    // iterations a kept factor may take (-1: do not try)
   void schur_times_through_bodies(const double *x, double *out) const;    // S x by positions (sparse path)
   bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
   void constraint_forces(const std::vector<ClusterContact> &contacts);
