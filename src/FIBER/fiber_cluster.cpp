@@ -898,11 +898,8 @@ void ClusterSolver::schur_times_through_bodies(const double *x, double *out) con
     chains[K]->solve(y);
     add_chain_forces(K, y, free_g);
   }
-  for (int s = 0; s < nb; s++) {
-    const ClusterBody &B = *body[s];
-    free_u[s].head<3>() -= axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, free_g[s].head<3>());
-    free_u[s].tail<3>() -= axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, free_g[s].tail<3>());
-  }
+  mobility_times(free_g, free_w);
+  for (int s = 0; s < nb; s++) free_u[s] -= free_w[s];
   for (int r = 0; r < nr; r++) {
     const int k = SW.rank[r];
     out[k] = SW.active[k] ? row_times(r, contacts, free_u) + rows[r].compliance * x[k] : x[k];

@@ -207,7 +207,7 @@ class ClusterSolver {
   const std::vector<ClusterContact> *contacts_now = nullptr;    // of this call
   bool schur_built = false;           // S (the couplings, its values) built in this call
   std::vector<char> chain_has_rows;   // chains that a contact row couples to
-  mutable std::vector<Vec6> free_g, free_u;    // schur_times_through_bodies
+  mutable std::vector<Vec6> free_g, free_u, free_w;    // schur_times_through_bodies
   mutable std::vector<double> free_y;
   std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
   unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
