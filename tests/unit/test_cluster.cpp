@@ -386,6 +386,27 @@ struct ChainRaft {
       }
   }
 };
+
+// the raft solved by solver (a cluster named key) and by a fresh solver of
+// the sparse path, which has nothing kept
+void solve_beside_a_fresh_solver(ClusterSolver &solver, const ChainRaft &raft, long long key, ClusterResult &r,
+                                 ClusterResult &fresh_result)
+{
+  const AmbientFlow flow = shear_flow();
+  ClusterSolver fresh;
+  fresh.schur_dense_max = 0;
+  solver.solve(flow, raft.bodies, raft.joints, raft.contacts, r, nullptr, key);
+  fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, fresh_result);
+}
+
+void expect_bitwise_the_same_forces(const ClusterResult &a, const ClusterResult &b, double shift)
+{
+  ASSERT_EQ(a.Fc.size(), b.Fc.size());
+  for (size_t s = 0; s < a.Fc.size(); s++) {
+    EXPECT_EQ(a.Fc[s], b.Fc[s]) << shift << " " << s;
+    EXPECT_EQ(a.Tc[s], b.Tc[s]) << shift << " " << s;
+  }
+}
 }    // namespace
 
 TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
@@ -424,22 +445,15 @@ TEST(Cluster, KeptSparseAssemblyIsTheFreshOne)
   // it kept and its factor through the kept analysis: the same bits as a
   // fresh solver's, for the same configuration and for a moved one (the
   // same contacts, new values)
-  const AmbientFlow flow = shear_flow();
   ClusterSolver kept;
   kept.schur_dense_max = 0;
   for (const double shift : {0.0, 0.0, 0.01}) {
     const ChainRaft raft(shift);
-    ClusterSolver fresh;
-    fresh.schur_dense_max = 0;
     ClusterResult rk, rf;
-    kept.solve(flow, raft.bodies, raft.joints, raft.contacts, rk);
-    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    solve_beside_a_fresh_solver(kept, raft, 0, rk, rf);
     ASSERT_TRUE(rk.ok && rf.ok);
     EXPECT_EQ(rk.iterations, rf.iterations);
-    for (size_t s = 0; s < raft.bodies.size(); s++) {
-      EXPECT_EQ(rk.Fc[s], rf.Fc[s]) << shift << " " << s;
-      EXPECT_EQ(rk.Tc[s], rf.Tc[s]) << shift << " " << s;
-    }
+    expect_bitwise_the_same_forces(rk, rf, shift);
   }
 }
 
@@ -449,16 +463,12 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
   // pass on the factor of the first solve (conjugate gradients to a relative
   // residual of 1e-12), the forces those of a new factorisation to that
   // tolerance times the condition of S (below 1e3 here)
-  const AmbientFlow flow = shear_flow();
   ClusterSolver reuse;
   iterate_on_kept_factors(reuse);
   for (const double shift : {0.0, 0.002, 0.004}) {
     const ChainRaft raft(shift);
-    ClusterSolver fresh;
-    fresh.schur_dense_max = 0;
     ClusterResult rk, rf;
-    reuse.solve(flow, raft.bodies, raft.joints, raft.contacts, rk, nullptr, 7);
-    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    solve_beside_a_fresh_solver(reuse, raft, 7, rk, rf);
     ASSERT_TRUE(rk.ok && rf.ok);
     EXPECT_GE(rf.factorisations, 1);
     EXPECT_EQ(rf.cg_iterations, 0);
@@ -484,25 +494,18 @@ TEST(Cluster, KeptFactorThatFailsBuildsSAndFactorises)
 {
   // iterations that cannot reach their tolerance (1e-30) in the limit: the
   // pass builds S after all and factorises it, bit for bit as a fresh solver
-  const AmbientFlow flow = shear_flow();
   ClusterSolver reuse;
   iterate_on_kept_factors(reuse);
   reuse.reuse_tolerance = 1e-30;
   for (const double shift : {0.0, 0.002}) {
     const ChainRaft raft(shift);
-    ClusterSolver fresh;
-    fresh.schur_dense_max = 0;
     ClusterResult rk, rf;
-    reuse.solve(flow, raft.bodies, raft.joints, raft.contacts, rk, nullptr, 7);
-    fresh.solve(flow, raft.bodies, raft.joints, raft.contacts, rf);
+    solve_beside_a_fresh_solver(reuse, raft, 7, rk, rf);
     ASSERT_TRUE(rk.ok && rf.ok);
     EXPECT_EQ(rk.schur_builds, 1) << shift;
     EXPECT_EQ(rk.cg_iterations, 0) << shift << ": a failed try counts no iterations";
     EXPECT_EQ(rk.factorisations, rf.factorisations) << shift;
-    for (size_t s = 0; s < raft.bodies.size(); s++) {
-      EXPECT_EQ(rk.Fc[s], rf.Fc[s]) << shift << " " << s;
-      EXPECT_EQ(rk.Tc[s], rf.Tc[s]) << shift << " " << s;
-    }
+    expect_bitwise_the_same_forces(rk, rf, shift);
   }
 }
 
