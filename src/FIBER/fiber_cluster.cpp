@@ -735,6 +735,7 @@ bool ClusterSolver::solve_active(int na)
     A.diagonal() += reg;
     MatMap F(S_factor.data(), na, na);
     F = A;
+    dense_active = na;
     Eigen::LLT<Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>, Eigen::Lower> llt(F);
     if (llt.info() != Eigen::Success) return false;
     x = b;
@@ -749,6 +750,7 @@ bool ClusterSolver::solve_active(int na)
   }
   // not built yet (the passes may iterate on the kept factor): try that
   // first, else build S now
+  sparse_solved = true;    // on a kept factor or a new one (a failure ends the solve)
   const bool tried = !schur_built;
   if (!schur_built) {
     if (solve_on_kept_factor(n)) return true;
@@ -1083,7 +1085,10 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   out.residual = 0.0;
   out.iterations = 0;
   out.factorisations = out.cg_iterations = 0;
-  factorisations = cg_iterations = 0;
+  out.contact_rows = 0;
+  out.factor_entries = out.factor_multiply_adds = 0.0;
+  factorisations = cg_iterations = dense_active = 0;
+  sparse_solved = false;
   if (!set_bodies(flow, bodies, joints) || !factor_chains(bodies, joints)) {
     out.ok = false;
     return;
@@ -1128,6 +1133,16 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     if (!changed) break;
   }
   finish(contacts, out);
+  const int nr = static_cast<int>(rows.size());
+  out.contact_rows = nr;
+  if (sparse_solved) {
+    out.factor_entries = static_cast<double>(schur->chol.factor_nonzeros());
+    out.factor_multiply_adds = schur->chol.factor_multiply_adds();
+  } else {    // a full lower triangle; its column j costs (n - j)^2 / 2, as SparseCholesky counts
+    const double n = dense_active;
+    out.factor_entries = 0.5 * n * (n + 1.0);
+    out.factor_multiply_adds = n * (n + 1.0) * (2.0 * n + 1.0) / 12.0;
+  }
 }
 
 void solve_cluster(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,

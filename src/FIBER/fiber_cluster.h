@@ -86,6 +86,11 @@ struct ClusterResult {
   int factorisations = 0;                 // sparse factorisations of S (large clusters)
   int cg_iterations = 0;                  // conjugate-gradient iterations on a kept factor (reuse_tolerance)
   int schur_builds = 0;                   // 0: every pass iterated on a kept factor without building S
+  // the size of the contact problem (what its cost grows with): contact rows,
+  // and the entries and multiply-adds of one factorisation of the factor that
+  // the last pass solved on (dense: of its active rows; 0 without rows)
+  int contact_rows = 0;
+  double factor_entries = 0.0, factor_multiply_adds = 0.0;
   double residual = 0.0;                  // largest violation of the solved rows
   bool ok = true;                         // false: W was not positive definite (or joints not chains)
 };
@@ -212,6 +217,8 @@ class ClusterSolver {
   std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
   unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
   int factorisations = 0, cg_iterations = 0;    // of this call
+  int dense_active = 0;                          // rows of the last dense factorisation of this call
+  bool sparse_solved = false;                    // a pass of this call solved on the sparse factor
   std::vector<Chain *> chains;
   int nchains = 0;
   std::vector<int> body_chain, joint_after, contact_normal, contact_friction, active_index;

@@ -278,6 +278,9 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
   st.passes = std::max(st.passes, cresult.iterations);
   st.factorisations += cresult.factorisations;
   st.cg_iterations += cresult.cg_iterations;
+  st.contact_rows = std::max(st.contact_rows, cresult.contact_rows);
+  st.factor_entries = std::max(st.factor_entries, cresult.factor_entries);
+  st.factor_multiply_adds = std::max(st.factor_multiply_adds, cresult.factor_multiply_adds);
   st.cluster_residual = std::max(st.cluster_residual, cresult.residual);
   st.joint_residual = std::max(st.joint_residual, cresult.residual);
   st.largest_cluster = std::max(st.largest_cluster, static_cast<int>(cbodies.size()));

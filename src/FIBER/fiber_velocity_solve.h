@@ -40,6 +40,10 @@ struct SolveStats {
   // sparse factorisations of large clusters and conjugate-gradient
   // iterations on kept factors (reuse_tolerance), summed over the clusters
   int factorisations = 0, cg_iterations = 0;
+  // the largest contact problem: contact rows, and the entries and
+  // multiply-adds of one factorisation of its factor (ClusterResult)
+  int contact_rows = 0;
+  double factor_entries = 0.0, factor_multiply_adds = 0.0;
   double cluster_residual = 0.0, gap_change = 0.0, gap_efolds = 0.0;
   double chain_seconds = 0.0, cluster_seconds = 0.0;    // wall time of the two kinds of solves
   bool ok = true;          // false: a system was not positive definite

@@ -763,10 +763,11 @@ double FixFiberInertialess::compute_vector(int n)
     const double sums[6] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
                             static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals),
                             static_cast<double>(st.factorisations), static_cast<double>(st.cg_iterations)};
-    const double maxs[5] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
-                            st.gap_change, st.gap_efolds};
+    const double maxs[8] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
+                            st.gap_change, st.gap_efolds, static_cast<double>(st.contact_rows), st.factor_entries,
+                            st.factor_multiply_adds};
     MPI_Allreduce(sums, contact_sum, 6, MPI_DOUBLE, MPI_SUM, world);
-    MPI_Allreduce(maxs, contact_max, 5, MPI_DOUBLE, MPI_MAX, world);
+    MPI_Allreduce(maxs, contact_max, 8, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
   switch (n + 1) {
@@ -789,7 +790,10 @@ double FixFiberInertialess::compute_vector(int n)
     case SUBSTEP_LATE: return static_cast<double>(substep_late);
     case SUBSTEP_DRIFT: return static_cast<double>(substep_drift);
     case FACTORISATIONS: return contact_sum[4];
-    default: return contact_sum[5];
+    case CG_ITERATIONS: return contact_sum[5];
+    case CONTACT_ROWS: return contact_max[5];
+    case FACTOR_ENTRIES: return contact_max[6];
+    default: return contact_max[7];
   }
 }
 

@@ -50,7 +50,10 @@ class FixFiberInertialess : public Fix {
     SUBSTEP_DRIFT,       // steps with a (sub-)step taken again for its joints' drift (keyword drift)
     FACTORISATIONS,      // sparse factorisations of large clusters in the last solve
     CG_ITERATIONS,       // conjugate-gradient iterations on kept factors in it (keyword reuse_factor)
-    NOUTPUT = CG_ITERATIONS
+    CONTACT_ROWS,        // contact rows of the largest cluster's constraint problem
+    FACTOR_ENTRIES,      // entries of the largest factor of one (sparse or dense)
+    FACTOR_WORK,         // multiply-adds of one factorisation of the costliest
+    NOUTPUT = FACTOR_WORK
   };
 
   static constexpr double DEFAULT_REUSE_TOLERANCE = 1e-12;    // keyword reuse_factor
@@ -117,7 +120,7 @@ class FixFiberInertialess : public Fix {
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals) and
   // maxima (passes, residual, largest cluster, gap change, gap e-folds)
-  double contact_sum[6], contact_max[5];
+  double contact_sum[6], contact_max[8];
   double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;
   bigint max_stamp;

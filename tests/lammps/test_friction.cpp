@@ -109,6 +109,13 @@ TEST(Friction, StickHoldsTheContactPoint)
   EXPECT_LT(output(move, FixFiberInertialess::CLUSTER_RESIDUAL), 1e-13);
   EXPECT_EQ(output(move, FixFiberInertialess::CLUSTERS), 1.0);    // one cluster
   EXPECT_EQ(output(move, FixFiberInertialess::LARGEST_CLUSTER), 2.0);    // of two segments
+  // its contact problem: two friction rows, factorised dense (3 entries,
+  // (2^2 + 1^2) / 2 multiply-adds); none without friction
+  EXPECT_EQ(output(move, FixFiberInertialess::CONTACT_ROWS), 2.0);
+  EXPECT_EQ(output(move, FixFiberInertialess::FACTOR_ENTRIES), 3.0);
+  EXPECT_EQ(output(move, FixFiberInertialess::FACTOR_WORK), 2.5);
+  EXPECT_EQ(output(L0.fix("move"), FixFiberInertialess::CONTACT_ROWS), 0.0);
+  EXPECT_EQ(output(L0.fix("move"), FixFiberInertialess::FACTOR_ENTRIES), 0.0);
   EXPECT_LT(slip(L).norm(), 1e-13 * free_slip);
   // output 12: the change of the gap in one step, |hdot| dt
   const double hdt = std::fabs(gap_rate(L)) * L.lmp->update->dt;

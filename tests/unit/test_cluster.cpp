@@ -114,6 +114,67 @@ TEST(Cluster, ZeroStaticFrictionIsFrictionless)
   EXPECT_EQ(r1.Fc[2].norm(), 0.0);
 }
 
+namespace {
+// k crossing segments on one (a star: every contact shares body 0), or a
+// stack of k + 1 crossed segments, each touching the next (a path: contact
+// i shares a body with i - 1 and i + 1 only); every contact sticks
+struct ContactGraph {
+  std::vector<ClusterBody> bodies;
+  std::vector<ClusterContact> contacts;
+  ContactGraph(int k, bool star)
+  {
+    bodies.push_back(body({0, 0, 0}, {1, 0, 0}));
+    for (int i = 1; i <= k; i++) {
+      const double x = star ? -0.4 + 0.8 * (i - 1) / (k - 1) : 0.0;
+      const Eigen::Vector3d p = star || i % 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+      bodies.push_back(body({x, 0.01 * i, star ? 0.2 : 0.2 * i}, p, {0.01 * std::sin(i), 0.01 * std::cos(i), 0}));
+      const int a = star ? 0 : i - 1;
+      contacts.push_back({a, i, {x, 0, 0.1}, {0, -0.01 * i, -0.1}, {0, 0, 1}, 1.0, 20.0, 0.0, Eigen::Vector3d::Zero()});
+    }
+  }
+};
+}    // namespace
+
+TEST(Cluster, FactorSizeOfAStarAndOfAPath)
+{
+  // contact rows couple in S where their contacts share a body. A star makes
+  // S dense: its factor is the full lower triangle, n (n + 1) / 2 entries
+  // and sum_j (n - j)^2 / 2 = n (n + 1) (2n + 1) / 12 multiply-adds, on the
+  // dense and the sparse path alike. A path makes S block-tridiagonal
+  // (2 x 2 blocks of friction rows), which the fill-reducing order
+  // factorises without fill: k lower diagonal blocks of 3 entries and k - 1
+  // off-diagonal ones of 4, and columns of 4 and 3 entries for every contact
+  // but the last (2 and 1)
+  const int k = 8, n = 2 * k;
+  for (const int dense_max : {1 << 30, 0}) {
+    ClusterSolver solver;
+    solver.schur_dense_max = dense_max;
+    const ContactGraph star(k, true);
+    ClusterResult r;
+    solver.solve(still, star.bodies, {}, star.contacts, r);
+    ASSERT_TRUE(r.ok);
+    for (const auto &c : r.contacts) ASSERT_TRUE(c.stick);
+    EXPECT_EQ(r.contact_rows, n);
+    EXPECT_EQ(r.factor_entries, n * (n + 1) / 2.0) << dense_max;
+    EXPECT_EQ(r.factor_multiply_adds, n * (n + 1) * (2 * n + 1) / 12.0) << dense_max;
+  }
+  ClusterSolver sparse;
+  sparse.schur_dense_max = 0;
+  const ContactGraph path(k, false);
+  ClusterResult r;
+  sparse.solve(still, path.bodies, {}, path.contacts, r);
+  ASSERT_TRUE(r.ok);
+  for (const auto &c : r.contacts) ASSERT_TRUE(c.stick);
+  EXPECT_EQ(r.contact_rows, n);
+  EXPECT_EQ(r.factor_entries, 3.0 * k + 4.0 * (k - 1));
+  EXPECT_EQ(r.factor_multiply_adds, (k - 1) * (16.0 + 9.0) / 2.0 + (4.0 + 1.0) / 2.0);
+  // no contact row: no factor
+  ClusterResult none;
+  sparse.solve(still, path.bodies, {}, {}, none);
+  EXPECT_EQ(none.contact_rows, 0);
+  EXPECT_EQ(none.factor_entries, 0.0);
+}
+
 TEST(Cluster, OrderOfContactsDoesNotMatter)
 {
   std::vector<ClusterBody> bodies = {body({0, 0, 0}, {1, 0, 0}), body({0.3, 0.2, 0.2}, {0, 1, 0}, {0.3, 0.1, 0}),
