@@ -355,5 +355,23 @@ def test_only_runs_the_points_in_the_order_given():
     check("--only runs its points in the order given, a prefix's points in the study's order",
           got == ["c_mu0_s1", "b_mu0_s1", "b_mu20_s1", "a_mu0_s1"] and len(got) == 4, repr(got))
 
+
+@test
+def test_a_cost_limited_point_runs_to_its_strain_unless_told_otherwise():
+    from lammps_fiber.study.base import Options
+    from lammps_fiber.study.fig7 import COST_LIMITED_STRAIN, STUDY as FIG7
+    short = {f"rp{rp:g}_rate{x:g}_s1": s for (rp, x), s in COST_LIMITED_STRAIN.items()}
+    pts = FIG7.points(Options())
+    got = {p.name: (p.strain, p.checkpoint) for p in pts}
+    check("Fig. 7 by default: the cost-limited points run to their strain, the others to 1500",
+          short and all(got[n][0] == s for n, s in short.items())
+          and all(v[0] == 1500.0 for n, v in got.items() if n not in short), repr({n: got[n] for n in short}))
+    check("... with checkpoints every 50 strain units (at most the strain)",
+          all(v[1] == min(50.0, v[0]) for v in got.values()), repr(sorted(set(got.values()))))
+    told = {p.name: p.strain for p in FIG7.points(Options(strain=400.0))}
+    check("--strain decides for every point", set(told.values()) == {400.0}, repr(set(told.values())))
+    quick = {p.strain for p in FIG7.points(Options(quick=True))}
+    check("--quick runs the quick strain", quick == {FIG7.quick_strain}, repr(quick))
+
 if __name__ == "__main__":
     sys.exit(main())

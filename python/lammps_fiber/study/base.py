@@ -77,10 +77,16 @@ class Study:
     default_seeds = 1
     uses_friction_range = False     # Figs. 4 and 6 are also run with friction out to h_c
 
-    def strain(self, opts):
+    def strain(self, opts, cost_limit=None):
+        """The strain of a point: --strain, else the quick or the paper's
+        strain; cost_limit: a shorter strain for a point whose paper strain
+        costs more than a study can spend (the study says what it costs),
+        the default only: --strain and --quick decide for it as for any."""
         if opts.strain is not None:
             return opts.strain
-        return self.quick_strain if opts.quick else self.paper_strain
+        if opts.quick:
+            return self.quick_strain
+        return min(self.paper_strain, cost_limit) if cost_limit else self.paper_strain
 
     def seeds(self, opts):
         if opts.quick:
@@ -103,22 +109,24 @@ class Study:
                 + (f"_drift{opts.drift:g}" if opts.drift else "")
                 + (f"_dt{opts.dt:g}" if opts.dt is not None and opts.dt != default_dt else ""))
 
-    def checkpoint(self, opts):
+    def checkpoint(self, opts, strain=None):
         if opts.checkpoint is not None:
             return opts.checkpoint
-        s = self.strain(opts)
+        s = self.strain(opts) if strain is None else strain
         return s / 2.0 if opts.quick else min(50.0, s)
 
-    def suspension(self, opts, name, params, com=None, **scene):
+    def suspension(self, opts, name, params, com=None, cost_limit=None, **scene):
         """A suspension point with this study's strain, dt and friction range.
-        com: strain between samples of the fiber centres (default 1, quick 0.5)."""
+        com: strain between samples of the fiber centres (default 1, quick 0.5);
+        cost_limit: see strain()."""
         sc = SuspensionScene(friction=opts.friction, substep=opts.substep, drift=opts.drift, **scene)
         if com is None:
             com = 0.5 if opts.quick else 1.0
         params = dict(params)
         params.setdefault("zeta", sc.zeta)
-        return Point(name, sc, self.strain(opts), self.dt(opts), sample=0.1, com=com,
-                     checkpoint=self.checkpoint(opts), params=params, exe=opts.exe)
+        strain = self.strain(opts, cost_limit)
+        return Point(name, sc, strain, self.dt(opts), sample=0.1, com=com,
+                     checkpoint=self.checkpoint(opts, strain), params=params, exe=opts.exe)
 
     # --- to implement -------------------------------------------------------
     def points(self, opts):

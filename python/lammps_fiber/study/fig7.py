@@ -18,6 +18,15 @@ RPS = [75.0, 100.0, 150.0]
 PHI = 0.003
 RATES = [1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7]      # eta0 gdot / E_Y
 PAPER_DTHETA = (150.0, 3e-7, 0.086)                # <|theta - theta_eq|> quoted in Sec. IV
+# (r_p, eta0 gdot/E_Y) -> the strain the point runs to by default, where the
+# paper's 1500 costs more than this study can spend (studies/README.md,
+# bench/floc_size.sh). r_p 150 at 1e-9: by strain 70 one floc holds ~3000
+# of the 3440 segments, its factor ~1.6e7 multiply-adds, and a step takes
+# 10-30 sub-steps: 0.3-0.65 s per step, 30-70 h for strain 1500 on one core.
+# At 3e-9: a floc of 1500-2700 segments from strain ~150 on, 20-50 ms per
+# step, ~4.5 h for strain 1500; strain 1200 still averages 800 strain units
+# (the paper: >= 500)
+COST_LIMITED_STRAIN = {(150.0, 1e-9): 150.0, (150.0, 3e-9): 1200.0}
 
 
 class Fig7(Study):
@@ -42,7 +51,8 @@ class Fig7(Study):
                     {"r_p": rp, "eta0_gdot_over_EY": x, "seff": seff, "phi_volume": PHI,
                      "seed": seed},
                     nseg=5, rp=rp, theta=0.1, phi=0.0, phi_volume=PHI,
-                    zeta=1.5 if opts.quick else 2.0, seed=seed, seff=seff, mu_s=20.0))
+                    zeta=1.5 if opts.quick else 2.0, seed=seed, seff=seff, mu_s=20.0,
+                    cost_limit=COST_LIMITED_STRAIN.get((rp, x))))
         return pts
 
     def reduce(self, opts, points, results):
@@ -70,6 +80,14 @@ class Fig7(Study):
             axs[1].errorbar(x, [r["n1_over_EY"] for r in rr], yerr=[r["n1_over_EY_err"] for r in rr],
                             marker="os^"[k], color=f"C{k}", capsize=3, label=lab)
             axs[2].plot(x, [r["mean_dtheta"] for r in rr], marker="os^"[k], color=f"C{k}", label=lab)
+            for r in rr:    # a point short of the paper's strain (COST_LIMITED_STRAIN) says so
+                if r["strain"] < 0.99 * self.paper_strain:
+                    for ax, y in zip(axs, ("eta_sp", "n1_over_EY", "mean_dtheta")):
+                        ax.plot([r["eta0_gdot_over_EY"]], [r[y]], marker="o", ms=13, mfc="none",
+                                color=f"C{k}")
+                        ax.annotate(f"strain {r['strain']:g}", (r["eta0_gdot_over_EY"], r[y]),
+                                    textcoords="offset points", xytext=(8, -12), fontsize=7,
+                                    color=f"C{k}")
         paper_marker(axs[2], PAPER_DTHETA[1], PAPER_DTHETA[2], color="C2",
                      label=r"paper: 0.086 at $3\times10^{-7}$, $r_p$ = 150")
         for ax, yl in zip(axs, (r"$\eta_{sp}$", r"$N_1/E_Y$", r"$\langle|\theta-\theta_{eq}|\rangle$")):
