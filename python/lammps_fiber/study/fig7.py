@@ -69,6 +69,7 @@ class Fig7(Study):
         plt = setup_matplotlib()
         rows = tables[0].rows
         fig, axs = plt.subplots(1, 3, figsize=(13, 4.2))
+        longest = max((r["strain"] for r in rows), default=0.0)
         for k, rp in enumerate(RPS):
             rr = sorted((r for r in rows if r["r_p"] == rp), key=lambda r: r["eta0_gdot_over_EY"])
             if not rr:
@@ -80,8 +81,8 @@ class Fig7(Study):
             axs[1].errorbar(x, [r["n1_over_EY"] for r in rr], yerr=[r["n1_over_EY_err"] for r in rr],
                             marker="os^"[k], color=f"C{k}", capsize=3, label=lab)
             axs[2].plot(x, [r["mean_dtheta"] for r in rr], marker="os^"[k], color=f"C{k}", label=lab)
-            for r in rr:    # a point short of the paper's strain (COST_LIMITED_STRAIN) says so
-                if r["strain"] < 0.99 * self.paper_strain:
+            for r in rr:    # a point shorter than the others (COST_LIMITED_STRAIN) says so
+                if r["strain"] < 0.99 * longest:
                     for ax, y in zip(axs, ("eta_sp", "n1_over_EY", "mean_dtheta")):
                         ax.plot([r["eta0_gdot_over_EY"]], [r[y]], marker="o", ms=13, mfc="none",
                                 color=f"C{k}")
