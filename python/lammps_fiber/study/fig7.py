@@ -24,8 +24,8 @@ PAPER_DTHETA = (150.0, 3e-7, 0.086)                # <|theta - theta_eq|> quoted
 # of the 3440 segments, its factor ~1.6e7 multiply-adds, and a step takes
 # 10-30 sub-steps: 0.3-0.65 s per step, 30-70 h for strain 1500 on one core.
 # At 3e-9: a floc of 1500-2700 segments from strain ~150 on, 20-50 ms per
-# step, ~4.5 h for strain 1500; strain 1200 still averages 800 strain units
-# (the paper: >= 500)
+# step, 13.6 s of loop time per strain unit (4.5 h to strain 1200, 5.7 h
+# to 1500); strain 1200 still averages 800 strain units (the paper: >= 500)
 COST_LIMITED_STRAIN = {(150.0, 1e-9): 150.0, (150.0, 3e-9): 1200.0}
 
 

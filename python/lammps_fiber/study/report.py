@@ -159,10 +159,11 @@ def paper_marker(ax, x, y, label=None, **kw):
 
 
 def finish_figure(fig, path, opts, rows, title, ax=None):
-    """Title the figure with the strain of its rows (and '(quick)'), save it
+    """Title the figure with the strains of its rows (and '(quick)'), save it
     to path and close it; ax: title that axes instead of the whole figure."""
     import matplotlib.pyplot as plt
-    text = rf"{title}; strain {rows[0]['strain']:g}{' (quick)' if opts.quick else ''}"
+    strains = ", ".join(f"{s:g}" for s in sorted({r["strain"] for r in rows}, reverse=True))
+    text = rf"{title}; strain {strains}{' (quick)' if opts.quick else ''}"
     if ax is not None:
         ax.set_title(text, fontsize=9)
     else:
