@@ -119,7 +119,8 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals) and
-  // maxima (passes, residual, largest cluster, gap change, gap e-folds)
+  // maxima (passes, residual, largest cluster, gap change, gap e-folds,
+  // contact rows, factor entries, factor multiply-adds)
   double contact_sum[6], contact_max[8];
   double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;

@@ -146,15 +146,18 @@ TEST(Cluster, FactorSizeOfAStarAndOfAPath)
   // off-diagonal ones of 4, and columns of 4 and 3 entries for every contact
   // but the last (2 and 1)
   const int k = 8, n = 2 * k;
-  for (const int dense_max : {1 << 30, 0}) {
-    ClusterSolver solver;
-    solver.schur_dense_max = dense_max;
-    const ContactGraph star(k, true);
-    ClusterResult r;
-    solver.solve(still, star.bodies, {}, star.contacts, r);
+  // every contact of a graph sticks, on its 2k friction rows
+  const auto solve_sticking = [&](ClusterSolver &solver, const ContactGraph &g, ClusterResult &r) {
+    solver.solve(still, g.bodies, {}, g.contacts, r);
     ASSERT_TRUE(r.ok);
     for (const auto &c : r.contacts) ASSERT_TRUE(c.stick);
     EXPECT_EQ(r.contact_rows, n);
+  };
+  for (const int dense_max : {1 << 30, 0}) {
+    ClusterSolver solver;
+    solver.schur_dense_max = dense_max;
+    ClusterResult r;
+    solve_sticking(solver, ContactGraph(k, true), r);
     EXPECT_EQ(r.factor_entries, n * (n + 1) / 2.0) << dense_max;
     EXPECT_EQ(r.factor_multiply_adds, n * (n + 1) * (2 * n + 1) / 12.0) << dense_max;
   }
@@ -162,10 +165,7 @@ TEST(Cluster, FactorSizeOfAStarAndOfAPath)
   sparse.schur_dense_max = 0;
   const ContactGraph path(k, false);
   ClusterResult r;
-  sparse.solve(still, path.bodies, {}, path.contacts, r);
-  ASSERT_TRUE(r.ok);
-  for (const auto &c : r.contacts) ASSERT_TRUE(c.stick);
-  EXPECT_EQ(r.contact_rows, n);
+  solve_sticking(sparse, path, r);
   EXPECT_EQ(r.factor_entries, 3.0 * k + 4.0 * (k - 1));
   EXPECT_EQ(r.factor_multiply_adds, (k - 1) * (16.0 + 9.0) / 2.0 + (4.0 + 1.0) / 2.0);
   // no contact row: no factor
