@@ -75,10 +75,14 @@ struct ClusterSolver::SchurWork {
   std::vector<char> factor_active;    // by position: the rows active in the kept factor
   int failures = 0, skip = 0;         // failed tries in a row; passes left before the next try
   ConjugateGradientWork cg;
+  // by position: the solution of the last sparse solve, where the
+  // iterations on the kept factor start (the same pattern: the same rows)
+  std::vector<double> x_last;
   void forget_factor()
   {
     chol.forget();
     cg_last = failures = skip = 0;
+    x_last.clear();
   }
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
@@ -802,6 +806,7 @@ bool ClusterSolver::solve_active(int na)
     SW.chol.solve(res.data());
     x += res;
   }
+  SW.x_last.assign(lambda_active.begin(), lambda_active.end());
   return true;
 }
 
@@ -864,8 +869,15 @@ bool ClusterSolver::solve_on_kept_factor(int n)
     for (int k = 0; k < n; k++)
       if (!SW.active[k]) u[k] = 0.0;
   };
+  // from the last solution of this cluster (the last pass, or the other
+  // solve of the heun step: S and b have moved by a step or less), its
+  // rows released since at 0; it saves about one iteration in three on a
+  // settled floc (bench/README.md, part 1d)
+  const bool start = static_cast<int>(SW.x_last.size()) == n;
+  if (start)
+    for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? SW.x_last[k] : 0.0;
   const int it = conjugate_gradients(n, times, precondition, b_active.data(), lambda_active.data(), reuse_tolerance,
-                                     limit, SW.cg);
+                                     limit, SW.cg, start);
   if (it < 0) {
     SW.skip = 1 << std::min(SW.failures++, 10);
     return false;
@@ -873,6 +885,7 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   SW.failures = 0;
   cg_iterations += it;
   SW.cg_last = it;
+  SW.x_last.assign(lambda_active.begin(), lambda_active.end());
   return true;
 }
 

@@ -19,12 +19,13 @@ struct ConjugateGradientWork {
   std::vector<double, Eigen::aligned_allocator<double>> r, z, p, q;
 };
 
-// x <- the solution from x = 0, when the true residual |b - A x| reaches
-// tol |b| within max_iterations; returns the iterations taken, or -1 (x is
-// then unspecified). times(u, out): out = A u; precondition(u): u <- M^-1 u.
+// x <- the solution, from x = 0 or (start) from the x given, when the true
+// residual |b - A x| reaches tol |b| within max_iterations; returns the
+// iterations taken, or -1 (x is then unspecified). times(u, out): out = A u;
+// precondition(u): u <- M^-1 u.
 template <class Times, class Precondition>
 int conjugate_gradients(int n, const Times &times, const Precondition &precondition, const double *b, double *x,
-                        double tol, int max_iterations, ConjugateGradientWork &w)
+                        double tol, int max_iterations, ConjugateGradientWork &w, bool start = false)
 {
   using Vec = Eigen::Map<Eigen::VectorXd>;
   using ConstVec = Eigen::Map<const Eigen::VectorXd>;
@@ -34,10 +35,16 @@ int conjugate_gradients(int n, const Times &times, const Precondition &precondit
   w.q.resize(n);
   const ConstVec B(b, n);
   Vec X(x, n), R(w.r.data(), n), Z(w.z.data(), n), P(w.p.data(), n), Q(w.q.data(), n);
-  X.setZero();
   const double limit = tol * B.norm();
+  if (limit == 0.0 || !start) X.setZero();
   if (limit == 0.0) return 0;    // b = 0: x = 0
-  R = B;
+  if (start) {
+    times(x, w.q.data());
+    R = B - Q;
+    if (R.norm() <= limit) return 0;
+  } else {
+    R = B;
+  }
   Z = R;
   precondition(w.z.data());
   P = Z;
