@@ -27,12 +27,20 @@
 //      sub-stepped steps and the cost per strain unit, and eta_sp of the
 //      first solve (the same state at every dt); the helix floc also with
 //      mu_k = mu_s;
+//   1f. (alone: bench_floc active_set) how the active set of algorithm A
+//      (MODEL.md 7.5) moves from one step's first solve to the next: the
+//      helix floc of part 1 at strain 10, the dense floc of 1c and the Fig. 7
+//      r_p 150 network at 3e-9 (bench/data), each with its study's options:
+//      per step, the contacts sliding in the solve before and how many of
+//      them stick again, the sticking ones that slide, the passes per solve
+//      (what a warm start from the last step's set would have to reproduce);
 //   2. with more than one rank (mpirun -np N): the floc after strain 10 and
 //      the paper's base scene at zeta 4 (1280 fibers, theta_eq 0.1, mu_s 20)
 //      on rank 0 alone and on all N ranks, in this run: the speed-up of the
 //      step and of its parts.
 // Needs the Python builder (python3 -m lammps_fiber.build).
-// Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone) | timestep (part 1e alone)]
+// Usage: [mpirun -np N] bench_floc [quick | reuse (part 1d alone) | timestep (part 1e alone) |
+//        active_set (part 1f alone)]
 #include "bench_common.h"
 #include "fix.h"
 #include "fix_fiber_inertialess.h"
@@ -298,6 +306,51 @@ void timestep_table(const char *name, const std::string &data, const std::string
 }
 
 // part 2: a scene after 'warm' steps, 'steps' more, on the ranks of comm
+// part 1f: one floc, 'steps' steps; the fix's sums of the active set's
+// changes between consecutive Full solves (extract "active_set_changes")
+void active_set_row(const char *name, const std::string &data, const std::string &keywords, double seff, int steps)
+{
+  Instance L(MPI_COMM_SELF);
+  L.cmds(scene(data, keywords));
+  if (seff != 0.05) L.cmd("fix joint all fiber/joint seff " + fmt::format("{:.9g}", seff));
+  L.cmd("fix stats all ave/time 1 " + std::to_string(steps) + " " + std::to_string(steps) +
+        " f_move[5] f_move[6] f_move[7] f_move[14]");
+  auto *move = L.lmp->modify->fix[L.lmp->modify->find_fix("move")];
+  int dim;
+  const double *sums = static_cast<const double *>(move->extract("active_set_changes", dim));    // counts from now on
+  L.cmd("run 1 post no");    // not run 0: the scaled coefficients need the box's shear rate
+  const double before[4] = {sums[0], sums[1], sums[2], sums[3]};
+  const double t0 = now();
+  L.cmd("run " + std::to_string(steps) + " post no");
+  const double t = now() - t0;
+  Fix *stats = L.lmp->modify->fix[L.lmp->modify->find_fix("stats")];
+  const double solves = sums[3] - before[3], slid = sums[0] - before[0], restuck = sums[1] - before[1],
+               released = sums[2] - before[2];
+  std::printf("| %s | %.0f | %.0f | %.2f | %.2f (%.0f %%) | %.2f | %.2f | %.2f | %.1f |\n", name, stats->compute_vector(0),
+              stats->compute_vector(1), slid / solves, restuck / solves, slid > 0 ? 100.0 * restuck / slid : 0.0,
+              released / solves, stats->compute_vector(2), solves / steps, 1e3 * t / steps);
+}
+
+void active_set_table(int steps)
+{
+  std::printf("# 1f. the active set from one Full solve to the next (each step's first solve, and each sub-step's), %d "
+              "steps, 1 rank\n| floc | sticking | sliding | sliding in the solve before | of them sticking now | "
+              "sticking before, sliding now | passes per solve | Full solves per step | step ms |\n"
+              "|---|---|---|---|---|---|---|---|---|\n", steps);
+  {
+    Instance G(MPI_COMM_SELF);    // the helix floc of part 1, grown to strain 10 with the studies' options
+    G.cmds(scene(build("helix", 2, 0.8, 0.7), " substep 2 drift 5e-4"));
+    G.cmd("run 2500 post no");
+    G.cmd("write_data /tmp/bench_floc_helix10.data");
+  }
+  active_set_row("helix floc at strain 10", "/tmp/bench_floc_helix10.data", " substep 2 drift 5e-4", 0.05, steps);
+  active_set_row("Fig. 5 theta_eq 0.6 at strain 1500 (1c)", std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data",
+                 " substep 2", 0.05, steps);
+  active_set_row("Fig. 7 r_p 150 at 3e-9, strain 600", std::string(FIBER_BENCH_DATA) + "/floc_fig7_rp150_rate3e-9.data.gz",
+                 " substep 2 drift 5e-4", 0.0323209, steps / 4);
+  std::printf("\n");
+}
+
 Block ranks_run(const std::string &data, int warm, int steps, int block, MPI_Comm comm)
 {
   Instance L(comm);
@@ -332,6 +385,11 @@ int main(int argc, char **argv)
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
   if (argc > 1 && std::strcmp(argv[1], "reuse") == 0) {    // part 1d alone
     if (me == 0) reuse_table(200, 3, MPI_COMM_SELF);
+    MPI_Finalize();
+    return 0;
+  }
+  if (argc > 1 && std::strcmp(argv[1], "active_set") == 0) {    // part 1f alone
+    if (me == 0) active_set_table(400);
     MPI_Finalize();
     return 0;
   }

@@ -271,6 +271,11 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     const ClusterContact &C = ccontacts[k];
     states[ccontact_of[k]] = s;
     if (C.mu_s > 0.0) (s.stick ? st.sticking : st.sliding)++;
+    if (count_changes && C.mu_s > 0.0 && stage == Stage::Full && !kept_contacts.empty()) {
+      const ContactState *before = kept_state_of(C);
+      if (before && !before->stick) st.slid_before++;
+      if (before && before->stick != s.stick) (s.stick ? st.restuck : st.released)++;
+    }
     if (C.compliance > 0.0) st.implicit_normals++;
     st.gap_change = std::max(st.gap_change, std::fabs(s.hdot) * dt);
     st.gap_efolds = std::max(st.gap_efolds, C.decay * std::fabs(s.hdot) * dt);

@@ -44,6 +44,14 @@ struct SolveStats {
   // multiply-adds of one factorisation of its factor (ClusterResult)
   int contact_rows = 0;
   double factor_entries = 0.0, factor_multiply_adds = 0.0;
+  // Full solves, against the last Full solve of this object (contacts found
+  // again by identity): friction contacts of clusters that slid there (of
+  // them, restuck: stick now) and that stuck there and slide now. How much
+  // the active set of algorithm A (MODEL.md 7.5) moves from one step's first
+  // solve to the next; counted by the rank that solves the cluster, so a
+  // cluster solved by another rank before counts nothing; only with
+  // count_changes
+  int slid_before = 0, restuck = 0, released = 0;
   double cluster_residual = 0.0, gap_change = 0.0, gap_efolds = 0.0;
   double chain_seconds = 0.0, cluster_seconds = 0.0;    // wall time of the two kinds of solves
   bool ok = true;          // false: a system was not positive definite
@@ -60,6 +68,7 @@ class VelocitySolve {
   MobilityModel mobility;
   HingeMode hinges = HingeMode::Implicit;
   double dt = 0.0;
+  bool count_changes = false;    // SolveStats slid_before, restuck, released (a search per contact)
 
   // ---- filling, once per solve (workspace kept: no allocation once grown)
   // layout: identifies the chains that may keep factors (their keep slots);

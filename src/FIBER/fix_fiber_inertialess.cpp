@@ -338,6 +338,12 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
     forgot_step = update->ntimestep;
   }
   exchange->run(solve, flow, stage, project);
+  if (stage == VelocitySolve::Stage::Full) {
+    churn[0] += solve.stats().slid_before;
+    churn[1] += solve.stats().restuck;
+    churn[2] += solve.stats().released;
+    churn[3] += 1.0;
+  }
   double **res = exchange->result;
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega, **torque = atom->torque;
@@ -814,6 +820,11 @@ void *FixFiberInertialess::extract(const char *name, int &dim)
   if (strcmp(name, "friction_virial") == 0) {
     dim = 1;
     return exchange->virial;
+  }
+  if (strcmp(name, "active_set_changes") == 0) {    // double[4], this rank's (not an output: see churn)
+    solve.count_changes = true;    // from now on
+    dim = 1;
+    return churn;
   }
   return nullptr;
 }

@@ -118,10 +118,17 @@ class FixFiberInertialess : public Fix {
 
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   // the contact figures of the last solve over the ranks (each solves its
-  // clusters): sums (sticking, sliding, clusters, implicit normals) and
-  // maxima (passes, residual, largest cluster, gap change, gap e-folds,
-  // contact rows, factor entries, factor multiply-adds)
+  // clusters): sums (sticking, sliding, clusters, implicit normals,
+  // factorisations, CG iterations) and maxima (passes, residual, largest
+  // cluster, gap change, gap e-folds, contact rows, factor entries, factor
+  // multiply-adds)
   double contact_sum[6], contact_max[8];
+  // this rank's clusters, summed over the Full solves since the fix was
+  // defined (SolveStats): slid_before, restuck, released, and the Full
+  // solves; extract("active_set_changes"), for benchmarks, which starts
+  // the counting (not an output: counted by the rank that solves a
+  // cluster, so it depends on the ranks)
+  double churn[4] = {0.0, 0.0, 0.0, 0.0};
   double comm_cutoff;    // ghost cutoff of this run: a step must move segments by less than half of it
   double times[3], t_fix;
   bigint max_stamp;

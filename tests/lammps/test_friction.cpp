@@ -130,6 +130,43 @@ TEST(Friction, StickHoldsTheContactPoint)
   EXPECT_LT(f2.x(), 0.0);    // it holds rod 2 back against its push
 }
 
+TEST(Friction, ActiveSetChangesCountWhatMovedSinceTheSolveBefore)
+{
+  // the crossed pair sticks at mu_s 5 (the push needs 0.1, the disc holds
+  // ~2.5); at mu_s 0.01 it slides (bound ~0.005). The fix's benchmark sums
+  // (extract "active_set_changes", which starts them: slid in the solve
+  // before, restuck, released, solves) compare each solve with the one
+  // before (each run 0 solves once)
+  Crossed c;
+  c.coeff = "5.0";
+  c.run = "";
+  Lammps L;
+  crossed_rods(L, "churn.data", c);
+  auto *move = L.fix("move");
+  int dim = -1;
+  const double *sums = static_cast<const double *>(move->extract("active_set_changes", dim));    // counts from now on
+  ASSERT_NE(sums, nullptr);
+  EXPECT_EQ(dim, 1);
+  L.cmds("run 0");
+  const auto counts = [&](double sticking, double slid_before, double restuck, double released, double solves) {
+    EXPECT_EQ(output(move, FixFiberInertialess::STICKING), sticking);
+    EXPECT_EQ(output(move, FixFiberInertialess::SLIDING), 1.0 - sticking);
+    EXPECT_EQ(sums[0], slid_before);
+    EXPECT_EQ(sums[1], restuck);
+    EXPECT_EQ(sums[2], released);
+    EXPECT_EQ(sums[3], solves);
+  };
+  counts(1.0, 0, 0, 0, 1);    // the first solve: nothing before it
+  L.cmds("pair_coeff * * 2.0 200.0 0.01\nrun 0");
+  counts(0.0, 0, 0, 1, 2);    // released: it stuck in the solve before
+  L.cmds("run 0");
+  counts(0.0, 1, 0, 1, 3);    // sliding in both
+  L.cmds("pair_coeff * * 2.0 200.0 5.0\nrun 0");
+  counts(1.0, 2, 1, 1, 4);    // restuck: it slid in the solve before
+  L.cmds("run 0");
+  counts(1.0, 2, 1, 1, 5);
+}
+
 TEST(Friction, FrictionCutoffLimitsTheFrictionRange)
 {
   // F = 50: the pressed pair settles at the gap ln(100)/a = 0.023, a h = 4.6,
