@@ -275,9 +275,26 @@ ClusterSolver::~ClusterSolver()
   for (SchurWork *w : schurs) delete w;
 }
 
-// every rank drops its kept factors at a re-neighboring (atoms may change
-// ranks then), and the workspaces of clusters not solved since the last such
-// call (merged, split or gone: a cluster's key is its smallest tag)
+// the workspaces of clusters not solved since the last call (merged, split
+// or gone: a cluster's key is its smallest tag) go, the others stay with
+// their factors. Called before each round of solves (VelocitySolve::solve):
+// a cluster that reappears later starts afresh on whichever rank solves it
+void ClusterSolver::drop_idle()
+{
+  size_t keep = 1;
+  for (size_t k = 1; k < schurs.size(); k++) {
+    if (schurs[k]->used <= idle_since) {
+      delete schurs[k];
+      continue;
+    }
+    schurs[keep++] = schurs[k];
+  }
+  schurs.resize(keep);
+  idle_since = calls;
+}
+
+// no kept factor is reused after this, and the workspaces of clusters not
+// solved since the last such call go
 void ClusterSolver::forget_factors()
 {
   size_t keep = 1;

@@ -143,6 +143,7 @@ class ClusterSolver {
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out, const ContactState *start = nullptr, long long key = 0);
   void forget_factors();    // no kept factorisation is reused after this (and idle workspaces go)
+  void drop_idle();         // the workspaces of clusters not solved since the last call go
   static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
   static constexpr double REGULARISE = 1e-10;
@@ -216,6 +217,7 @@ class ClusterSolver {
   mutable std::vector<double> free_y;
   std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
   unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
+  unsigned long long idle_since = 0;                 // calls at the last drop_idle()
   int factorisations = 0, cg_iterations = 0;    // of this call
   int dense_active = 0;                          // rows of the last dense factorisation of this call
   bool sparse_solved = false;                    // a pass of this call solved on the sparse factor

@@ -273,7 +273,8 @@ double FiberSolveExchange::add_local_chains(VelocitySolve &solve, bool project)
 
 /* ----------------------------------------------------------------------
    3b. each cluster is solved by one rank, the one that sends the fiber with
-   the cluster's name (smallest fiber ID): this rank's clustered fibers (and
+   the cluster's name (smallest fiber ID) when the cluster appears, and the
+   same rank while it keeps that name: this rank's clustered fibers (and
    its unjointed segments of clustered fibers) and its contact records go
    there; the solver adds its clusters' fibers in the order of their first
    tags and their contacts in the order of (tag, tag, image), so that the
@@ -308,7 +309,17 @@ void FiberSolveExchange::send_clusters(VelocitySolve &solve)
   for (const Segment &g : mine)
     if (g.position == 0 && slot_key[find(fiber_slot[g.fiber])] == g.fiber) named.push_back({g.fiber, comm->me});
   allgather(named, solver);
-  std::sort(solver.begin(), solver.end(), [](const Solver &u, const Solver &v) { return u.key < v.key; });
+  const auto by_key = [](const Solver &u, const Solver &v) { return u.key < v.key; };
+  std::sort(solver.begin(), solver.end(), by_key);
+  // a cluster stays with the rank that solved it in the last round while it
+  // keeps its name, wherever its fibers have moved: its kept factor
+  // (reuse_factor) is there, so which solves reuse a factor does not
+  // depend on the number of ranks (the lists are the same on every rank)
+  for (Solver &s : solver) {
+    const auto it = std::lower_bound(last_solver.begin(), last_solver.end(), s, by_key);
+    if (it != last_solver.end() && it->key == s.key) s.rank = it->rank;
+  }
+  last_solver = solver;
   // segments and records to the solvers of their clusters
   seg_dest.resize(mine.size());
   for (size_t k = 0; k < mine.size(); k++) seg_dest[k] = solver_of(mine[k].fiber);
@@ -548,6 +559,7 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
     send_clusters(solve);
     add_contacts(solve, flow);
   } else {
+    last_solver.clear();    // no cluster in this round
     cluster_body.clear();
     gathered.clear();
     records.clear();

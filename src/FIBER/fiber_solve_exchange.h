@@ -13,7 +13,8 @@
         this rank owns) is unwrapped and, at the end of a step, projected
         (7.3b); fibers outside clusters go to this rank's solve as chains;
         the fibers of a cluster and its contact records go to one rank, the
-        one that sends the fiber the cluster is named after, which adds them
+        one that sends the fiber the cluster is named after (or, while the
+        cluster keeps its name, the one that solved it before), which adds them
         sorted by their first tags and by (tag, tag, image), so that the
         result does not depend on the number of ranks;
      4. the solve: every rank its chains and its clusters;
@@ -117,7 +118,7 @@ class FiberSolveExchange : protected Pointers {
   std::vector<int> fiber_slot, parent;
   std::vector<std::int64_t> slot_fiber, slot_key;
   std::vector<char> clustered;    // per fiber ID
-  std::vector<Solver> named, solver;
+  std::vector<Solver> named, solver, last_solver;    // last_solver: of the last round with clusters
   std::vector<Segment> mine, seg_send, gathered;    // gathered: the segments this rank solves
   std::vector<int> mine_atom;                       // atom (copy) of each segment of mine
   std::vector<int> seg_dest, seg_send_index, seg_send_counts, seg_recv_counts;

@@ -316,6 +316,7 @@ bool VelocitySolve::solve(const AmbientFlow &flow, Stage stage)
   Tc.resize(nb);
   states.assign(contacts.size(), {false, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0.0, 0.0, false});
   const double t0 = seconds();
+  cluster_solver.drop_idle();    // clusters of the last round that are gone
   find_clusters();
   if (!solve_chains(flow, stage)) return false;
   cluster_chains.clear();

@@ -89,11 +89,11 @@ class VelocitySolve {
   // ---- the solve
   bool solve(const AmbientFlow &flow, Stage stage);
   // large clusters solve on the factor of their last factorisation to this
-  // relative residual (ClusterSolver::reuse_tolerance; 0: never)
+  // relative residual (ClusterSolver::reuse_tolerance; 0: never). A cluster
+  // keeps its factor on the rank that solves it, under its smallest tag, and
+  // loses it in a solve without it: the caller keeps a cluster on one rank
+  // while it keeps that name
   void set_reuse_tolerance(double tol) { cluster_solver.reuse_tolerance = tol; }
-  // no factor kept before is reused: called when the atoms may have moved to
-  // other ranks (a cluster keeps its factor on the rank that solves it)
-  void forget_factors() { cluster_solver.forget_factors(); }
 
   // ---- results
   const Eigen::Vector3d &force(int i) const { return Fc[i]; }

@@ -42,7 +42,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
     pair(nullptr), deform(nullptr), history(nullptr), history_valid(0), history_dt(0.0),
     resolve_first(0), max_stamp(-1), comm_cutoff(1e300), start(nullptr), nmax_start(0), grows_history(false),
     start_migrates(false), grow_callback(false), neigh_flow(true),
-    neigh_flow_set(false), saved_build_once(0), predictor_refine(true), forgot_step(-1),
+    neigh_flow_set(false), saved_build_once(0), predictor_refine(true),
     lamda0(nullptr), nmax_lamda(0), substep_efolds(0.0), last_substeps(1), substepped(0), substep_stale(0),
     substep_late(0), drift_global(0.0), drift_bound(0.0), substep_drift(0), in_substep(false), defer_speed(false),
     step_move(0.0), whole_step(-1), whole_efolds(0.0), whole_deepest(0.0), in_final(false)
@@ -330,13 +330,6 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
   kept.step = -1;    // new velocities: their estimates not reduced yet
   const AmbientFlow flow = current_flow();
   solve.dt = dtv;
-  // atoms change ranks only when the lists are rebuilt: then every rank
-  // drops its kept cluster factors, so that which factor a cluster reuses
-  // does not depend on the number of ranks
-  if (neighbor->ago == 0 && update->ntimestep != forgot_step) {
-    solve.forget_factors();
-    forgot_step = update->ntimestep;
-  }
   exchange->run(solve, flow, stage, project);
   if (stage == VelocitySolve::Stage::Full) {
     churn[0] += solve.stats().slid_before;

@@ -137,7 +137,6 @@ class FixFiberInertialess : public Fix {
   // last neighbor-list build
   bool neigh_flow, neigh_flow_set;
   bool predictor_refine;    // heun: the predictor reuses the step's first solve
-  bigint forgot_step;       // the step whose re-neighboring dropped the kept factors
   int saved_build_once;
   double **lamda0;
   int nmax_lamda;

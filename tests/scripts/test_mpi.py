@@ -134,9 +134,9 @@ FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
 # a dense floc of the studies (bench/data: Fig. 5 theta_eq 0.6 at strain
 # 1500, one cluster of ~780 of the 800 segments, ~500 sticking contacts):
 # its wide factor is kept and most solves iterate on it (reuse_factor, the
-# default). Each rank drops its kept factors when the lists are rebuilt
-# (atoms may change ranks then) and a cluster's factor is found by its
-# smallest tag, so the same solves reuse the same factors on any number of
+# default). A cluster's factor is found by its smallest tag and stays with
+# the rank that solves it, and a cluster stays with that rank while it keeps
+# its name, so the same solves reuse the same factors on any number of
 # ranks; the solves' counts go to their own file (f_move[19], f_move[20]).
 # The settings of FLOC_BUILD, with sub-steps
 DENSE_FLOC = FLOC_BUILD[:FLOC_BUILD.index("thermo")].replace("read_data fibers.data", "read_data {data}").replace(
@@ -148,6 +148,15 @@ dump d all custom 100 traj.dump id x y z c_p[1] c_p[2] c_p[3] omegax omegay omeg
 dump_modify d sort id format float %.17g
 run 100
 """
+
+
+# the same floc moved by 0.76 along x on a fixed grid of ranks (2 x 1 x 1,
+# 2 x 2 x 1), so that the fiber its cluster is named after, whose sender
+# would solve it, passes from one rank to another within the 100 steps;
+# the cluster stays with the rank that solved it, with its kept factor: the
+# same factorisations and iterations on 1, 2 and 4 ranks
+DENSE_FLOC_MOVED = DENSE_FLOC.replace("read_data {data}", "processors {px} {py} 1\nread_data {data}\n"
+                                      "displace_atoms all move 0.76 0 0")
 
 
 def write_fibers(path, nl3=3):
@@ -236,12 +245,13 @@ def check_joint_gaps(res, base, scene, np):
 
 
 def run_scene(res, base, scene, script, prepare):
+    """script: the input, or a function of the number of ranks giving it"""
     out = {}
     for np in (1, 2, 4):
         d = os.path.join(base, "%s_np%d" % (scene, np))
         os.makedirs(d)
         prepare(d)
-        rc, log = run_lmp(script, d, nprocs=np, timeout=600)
+        rc, log = run_lmp(script(np) if callable(script) else script, d, nprocs=np, timeout=600)
         res.check(rc == 0, "%s: run on %d ranks" % (scene, np), log[-2000:] if rc != 0 else "")
         if rc == 0:
             out[np] = (read_dump(os.path.join(d, "traj.dump")), read_stress(os.path.join(d, "stress.txt")))
@@ -338,14 +348,35 @@ def main():
     dense_floc = os.path.abspath(os.path.join(repo, "bench", "data", "floc_theta0.6.data"))
     out = run_scene(res, base, "dense-floc", DENSE_FLOC.format(data=dense_floc), lambda d: None)
     compare(res, "dense-floc", out, 20.0)
-    for np in sorted(out):
-        solves = read_stress(os.path.join(base, "dense-floc_np%d" % np, "solves.txt"))
-        # means over the 100 steps of the step's last solve: most solves on
-        # the kept factor (the pattern changes in a few), a few iterations each
-        res.check(len(solves) == 1 and solves[0][1] < 0.5 and solves[0][2] > 1,
-                  "dense-floc on %d ranks: most solves iterate on a kept factor" % np,
-                  "factorisations %g, iterations %g per solve" % tuple(solves[0][1:3]) if solves else "no output")
+    check_kept_factors(res, base, "dense-floc", out)
+    grids = {1: (1, 1), 2: (2, 1), 4: (2, 2)}
+    out = run_scene(res, base, "dense-floc-moved",
+                    lambda np: DENSE_FLOC_MOVED.format(data=dense_floc, px=grids[np][0], py=grids[np][1]), lambda d: None)
+    compare(res, "dense-floc-moved", out, 20.0)
+    check_kept_factors(res, base, "dense-floc-moved", out)
     res.finish()
+
+
+def check_kept_factors(res, base, scene, out):
+    """solves.txt: the means over the 100 steps of the step's last solve's
+    factorisations and iterations. Most solves iterate on the kept factor
+    (the pattern changes in a few), a few iterations each; and the same
+    solves reuse the same factors on every number of ranks: the same
+    factorisations, and the iterations within one over the 100 steps (0.01
+    per step: a stop at the tolerance may fall on either side of it with the
+    round-off of the ranks)"""
+    solves = {np: read_stress(os.path.join(base, "%s_np%d" % (scene, np), "solves.txt")) for np in sorted(out)}
+    for np, s in solves.items():
+        res.check(len(s) == 1 and s[0][1] < 0.5 and s[0][2] > 1,
+                  "%s on %d ranks: most solves iterate on a kept factor" % (scene, np),
+                  "factorisations %g, iterations %g per solve" % tuple(s[0][1:3]) if s else "no output")
+    if 1 in solves and len(solves[1]) == 1:
+        for np in (2, 4):
+            if np in solves and len(solves[np]) == 1:
+                one, many = solves[1][0], solves[np][0]
+                res.check(many[1] == one[1] and abs(many[2] - one[2]) < 0.0101,
+                          "%s: the same kept factors on 1 and %d ranks" % (scene, np),
+                          "factorisations %g and %g, iterations %g and %g per solve" % (one[1], many[1], one[2], many[2]))
 
 
 if __name__ == "__main__":
