@@ -293,22 +293,11 @@ void ClusterSolver::drop_idle()
   idle_since = calls;
 }
 
-// no kept factor is reused after this, and the workspaces of clusters not
-// solved since the last such call go
+// no kept factor is reused after this; the idle workspaces go as in drop_idle
 void ClusterSolver::forget_factors()
 {
-  size_t keep = 1;
-  for (size_t k = 1; k < schurs.size(); k++) {
-    if (schurs[k]->used <= forgotten_at) {
-      delete schurs[k];
-      continue;
-    }
-    schurs[k]->forget_factor();
-    schurs[keep++] = schurs[k];
-  }
-  schurs.resize(keep);
-  schurs[0]->forget_factor();
-  forgotten_at = calls;
+  drop_idle();
+  for (SchurWork *w : schurs) w->forget_factor();
 }
 
 // the workspace of a large cluster named key: its own, so that its order,

@@ -142,7 +142,7 @@ class ClusterSolver {
   void solve(const AmbientFlow &flow, const std::vector<ClusterBody> &bodies,
              const std::vector<ClusterJoint> &joints, const std::vector<ClusterContact> &contacts,
              ClusterResult &out, const ContactState *start = nullptr, long long key = 0);
-  void forget_factors();    // no kept factorisation is reused after this (and idle workspaces go)
+  void forget_factors();    // no kept factorisation is reused after this (and idle workspaces go, as in drop_idle)
   void drop_idle();         // the workspaces of clusters not solved since the last call go
   static constexpr int SCHUR_DENSE_MAX = 100;    // default of schur_dense_max
   int schur_dense_max = SCHUR_DENSE_MAX;          // contact rows up to which S is dense
@@ -216,8 +216,7 @@ class ClusterSolver {
   mutable std::vector<Vec6> free_g, free_u, free_w;    // schur_times_through_bodies
   mutable std::vector<double> free_y;
   std::vector<SchurWork *> schurs;    // [0]: no key; then one per large cluster
-  unsigned long long calls = 0, forgotten_at = 0;    // solves so far; at the last forget_factors()
-  unsigned long long idle_since = 0;                 // calls at the last drop_idle()
+  unsigned long long calls = 0, idle_since = 0;    // solves so far; at the last drop_idle()
   int factorisations = 0, cg_iterations = 0;    // of this call
   int dense_active = 0;                          // rows of the last dense factorisation of this call
   bool sparse_solved = false;                    // a pass of this call solved on the sparse factor

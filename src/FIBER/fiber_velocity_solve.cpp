@@ -271,7 +271,7 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
     const ClusterContact &C = ccontacts[k];
     states[ccontact_of[k]] = s;
     if (C.mu_s > 0.0) (s.stick ? st.sticking : st.sliding)++;
-    if (count_changes && C.mu_s > 0.0 && stage == Stage::Full && !kept_contacts.empty()) {
+    if (count_changes && C.mu_s > 0.0 && stage == Stage::Full) {    // none kept yet: none found
       const ContactState *before = kept_state_of(C);
       if (before && !before->stick) st.slid_before++;
       if (before && before->stick != s.stick) (s.stick ? st.restuck : st.released)++;
