@@ -626,6 +626,30 @@ TEST(Cluster, EveryLargeClusterKeepsItsFactor)
   EXPECT_GE(r.factorisations, 1) << "forgotten";
 }
 
+// drop_idle, before each round of solves: a cluster not solved in the round
+// before loses its workspace and factor (it may reappear on another rank),
+// one that was solved keeps them
+TEST(Cluster, AClusterNotSolvedInARoundLosesItsFactor)
+{
+  const AmbientFlow flow = shear_flow();
+  const ChainRaft a(0.0), b(0.003);
+  ClusterSolver solver;
+  iterate_on_kept_factors(solver);
+  ClusterResult r;
+  for (const long long key : {1, 2}) {
+    solver.solve(flow, a.bodies, a.joints, a.contacts, r, nullptr, key);
+    EXPECT_GE(r.factorisations, 1) << key;
+  }
+  solver.drop_idle();    // both were solved: both keep their factors
+  solver.solve(flow, b.bodies, b.joints, b.contacts, r, nullptr, 1);
+  EXPECT_EQ(r.factorisations, 0) << "cluster 1 kept its factor";
+  solver.drop_idle();    // cluster 2 was not solved in this round
+  solver.solve(flow, a.bodies, a.joints, a.contacts, r, nullptr, 1);
+  EXPECT_EQ(r.factorisations, 0) << "cluster 1, solved in every round";
+  solver.solve(flow, b.bodies, b.joints, b.contacts, r, nullptr, 2);
+  EXPECT_GE(r.factorisations, 1) << "cluster 2 lost its factor";
+}
+
 TEST(Cluster, StartFromAnEarlierActiveSet)
 {
   // heun's predictor starts from the active set of the step's first solve:
