@@ -62,6 +62,7 @@ struct ClusterSolver::SchurWork {
   std::vector<int> dest;                            // entry of Px of each contribution, in the order added
   std::vector<unsigned long long> kept_ij;          // the positions of the last assembly, in that order
   std::vector<int> signature, assembled_signature;  // of the pattern (order_schur): now, at the last assembly
+  std::vector<int> ordered_signature;                // that of the last set_order (rank and friction_diag are its)
   static unsigned long long pack(const Entry &e)
   {
     return static_cast<unsigned long long>(static_cast<unsigned>(e.i)) << 32 | static_cast<unsigned>(e.j);
@@ -73,6 +74,8 @@ struct ClusterSolver::SchurWork {
   unsigned long long used = 0;        // the call that last used it
   int cg_last = 0;                    // iterations of the last solve on the kept factor
   std::vector<char> factor_active;    // by position: the rows active in the kept factor
+  unsigned long long factor_call = 0; // the call whose S the kept factor is of (its later passes may update it)
+  bool factor_regularised = false;    // its friction rows carry the regularisation
   int failures = 0, skip = 0;         // failed tries in a row; passes left before the next try
   ConjugateGradientWork cg;
   // by position: the solution of the last sparse solve, where the
@@ -597,11 +600,17 @@ bool ClusterSolver::order_schur(const std::vector<ClusterContact> &contacts)
       contact_group[2 * c] = has_rows ? group(contacts[c].a) : -1;
       contact_group[2 * c + 1] = has_rows ? group(contacts[c].b) : -1;
     }
-    SW.set_order(nc, contact_group);
     // the pattern's signature: which groups each contact joins, its rows
+    // (their number says which rows a contact has: normal, friction, both)
     SW.signature.assign({nr, static_cast<int>(body.size()), nchains});
     SW.signature.insert(SW.signature.end(), contact_group.begin(), contact_group.end());
     SW.signature.insert(SW.signature.end(), SW.row_start.begin(), SW.row_start.end());
+    // the order is a function of the signature alone: the same signature as
+    // at the last ordering leaves it (and the rows' positions) as it is
+    if (SW.signature != SW.ordered_signature) {
+      SW.set_order(nc, contact_group);
+      SW.ordered_signature = SW.signature;
+    }
   }
   return SW.signature == SW.assembled_signature;
 }
@@ -777,21 +786,9 @@ bool ClusterSolver::solve_active(int na)
     }
     if (!on) SW.Ax[SW.Pp[k + 1] - 1] = 1.0;    // the diagonal: the last entry of each column
   }
-  if (!tried && solve_on_kept_factor(n)) return true;
-  // S_AA itself first: where no active row's pivot falls below PIVOT_MIN of
-  // its diagonal (no contact row depends on the others), its factor solves
-  // the rows to round-off, better than the regularised one would after its
-  // refinement ((REGULARISE / pivot ratio)^3), in one solve instead of three
-  // and two products with S
-  factorisations++;    // tried or done: the work is spent either way
-  bool independent = SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data());
-  for (int k = 0; k < nr && independent; k++) {
-    const double l = SW.chol.diagonal(k);
-    independent = !SW.active[k] || l * l >= PIVOT_MIN * SW.Ax[SW.Pp[k + 1] - 1];
-  }
-  if (!independent) {
-    // rows that (nearly) depend on others (redundant sticking contacts): the
-    // friction rows regularised on the diagonal, so that they share the force
+  // rows that depend on others: the friction rows regularised on the
+  // diagonal, so that they share the force
+  const auto regularise = [&]() {
     for (int k = 0; k < nr; k++) {
       const int d = SW.Pp[k + 1] - 1;
       if (SW.active[k] && SW.friction_diag[k]) {
@@ -799,8 +796,37 @@ bool ClusterSolver::solve_active(int na)
         SW.Ax[d] += reg_active[k];
       }
     }
-    factorisations++;
-    if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
+  };
+  bool independent;
+  if (released_on_factor()) {
+    // a later pass of this solve: the factor is of this S with more rows
+    // active; those released since are made identity rows on it (exact,
+    // and far cheaper than factorising again). Pivots only grow by that,
+    // so independent rows stay independent
+    for (int k = 0; k < nr; k++)
+      if (SW.factor_active[k] && !SW.active[k]) SW.chol.make_identity_row(k);
+    independent = !SW.factor_regularised;
+    if (!independent) regularise();
+  } else {
+    if (!tried && solve_on_kept_factor(n)) return true;
+    // S_AA itself first: where no active row's pivot falls below PIVOT_MIN
+    // of its diagonal (no contact row depends on the others), its factor
+    // solves the rows to round-off, better than the regularised one would
+    // after its refinement ((REGULARISE / pivot ratio)^3), in one solve
+    // instead of three and two products with S
+    factorisations++;    // tried or done: the work is spent either way
+    independent = SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data());
+    for (int k = 0; k < nr && independent; k++) {
+      const double l = SW.chol.diagonal(k);
+      independent = !SW.active[k] || l * l >= PIVOT_MIN * SW.Ax[SW.Pp[k + 1] - 1];
+    }
+    if (!independent) {    // (nearly) dependent rows: redundant sticking contacts
+      regularise();
+      factorisations++;
+      if (!SW.chol.factor(nr, SW.Pp.data(), SW.Pi.data(), SW.Ax.data())) return false;
+    }
+    SW.factor_call = calls;
+    SW.factor_regularised = !independent;
   }
   SW.cg_last = 0;
   SW.factor_active = SW.active;
@@ -813,6 +839,26 @@ bool ClusterSolver::solve_active(int na)
     x += res;
   }
   SW.x_last.assign(lambda_active.begin(), lambda_active.end());
+  return true;
+}
+
+/* the factor is of this solve's S (an earlier pass factorised it), every
+   row active now was active in it, and making the released ones identity
+   rows costs less than a factorisation: each costs the entries of L on
+   its path in the elimination tree, at the speed of an iteration's
+   scattered loops */
+
+bool ClusterSolver::released_on_factor() const
+{
+  const auto &SW = *schur;
+  const int n = static_cast<int>(rows.size());
+  if (SW.factor_call != calls || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return false;
+  const double factorisation = SW.chol.factor_multiply_adds() / reuse_break_even;
+  double cost = 0.0;
+  for (int k = 0; k < n; k++) {
+    if (SW.active[k] && !SW.factor_active[k]) return false;
+    if (SW.factor_active[k] && !SW.active[k] && (cost += SW.chol.identity_row_cost(k)) >= factorisation) return false;
+  }
   return true;
 }
 

@@ -119,6 +119,9 @@ struct ClusterResult {
 // iterative refinement, so that they share the force. The dense path always
 // does so; the sparse path factorises S_AA itself first and regularises only
 // where a pivot shows a row that (nearly) depends on others (PIVOT_MIN).
+// A later pass of the same solve releases rows only (never back within a
+// solve): it makes them identity rows on the factor of the pass before
+// (SparseCholesky::make_identity_row) where that costs less than factorising.
 // With reuse_tolerance > 0, a pass of a large cluster whose S has the
 // pattern of the last factorisation of the same cluster (key: the same
 // contacts in the same order) is solved by conjugate gradients on the
@@ -207,6 +210,7 @@ class ClusterSolver {
   void known_forces(const std::vector<ClusterContact> &contacts);
   bool solve_active(int na);
   bool solve_on_kept_factor(int n);
+  bool released_on_factor() const;    // a later pass may make its released rows identity rows on the factor
   void select_schur(long long key);
 
   SchurWork *schur;                   // that of this call: one of schurs

@@ -339,4 +339,80 @@ void SparseCholesky::solve(double *x) const
   }
 }
 
+double SparseCholesky::identity_row_cost(int k) const
+{
+  // from column j of a panel of w columns and nrow rows on, the columns
+  // hold sum_{i=j}^{w-1} (nrow - i) entries; then the parent's panel
+  int s = col_super[k], j = k - super[s] + 1;
+  double cost = 0.0;
+  while (true) {
+    const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    const double m = w - j;
+    if (m > 0) cost += m * (nrow - j) - 0.5 * m * (m - 1);
+    if (nrow == w) return cost;
+    const int parent = Ri[Rp[s] + w];
+    s = col_super[parent];
+    j = parent - super[s];
+  }
+}
+
+void SparseCholesky::make_identity_row(int k)
+{
+  // A = [A11 a12 A13; . a22 a23'; . . A33] with L = [L11; l12' l22; L31 l32
+  // L33]: with row k the identity, L'(k, :) = e_k', the rows before keep
+  // their factor (L11, L31), and L33' L33'^T = A33 - L31 L31^T = L33 L33^T +
+  // l32 l32^T, a rank-one update of the columns after k by the old l32
+  if (wk.size() != static_cast<size_t>(n)) wk.assign(n, 0.0);
+  const int sk = col_super[k], fk = super[sk], nk = Rp[sk + 1] - Rp[sk];
+  // row k of L before column k: in the supernodes whose rows hold k (and
+  // k's own diagonal block), now zero
+  for (int s = 0; s < sk; s++) {
+    const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    const int *R = &Ri[Rp[s]];
+    const int *at = std::lower_bound(R + w, R + nrow, k);
+    if (at == R + nrow || *at != k) continue;
+    const long a = at - R;
+    for (int j = 0; j < w; j++) Lx[Lp[s] + static_cast<long>(j) * nrow + a] = 0.0;
+  }
+  const int kk = k - fk;
+  double *ck = &Lx[Lp[sk]] + static_cast<long>(kk) * nk;
+  for (int j = 0; j < kk; j++) Lx[Lp[sk] + static_cast<long>(j) * nk + kk] = 0.0;
+  // l32 into the update vector, column k the identity's
+  const int *Rk = &Ri[Rp[sk]];
+  for (int a = kk + 1; a < nk; a++) {
+    wk[Rk[a]] = ck[a];
+    ck[a] = 0.0;
+  }
+  ck[kk] = 1.0;
+  if (kk + 1 >= nk) return;
+  // the update along the path: the rest of k's supernode, then from each
+  // supernode to the one of its first row below the diagonal block (the
+  // parent column); the rotation of column j by its entry of wk (the
+  // standard rank-one Cholesky update), which leaves wk(j) zero
+  int s = sk, j = kk + 1;
+  while (true) {
+    const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
+    const int *R = &Ri[Rp[s]];
+    double *P = &Lx[Lp[s]];
+    for (; j < w; j++) {
+      const double x = wk[super[s] + j];
+      if (x == 0.0) continue;
+      double *cj = P + static_cast<long>(j) * nrow;
+      const double d = cj[j], r = std::sqrt(d * d + x * x), c = r / d, sn = x / d;
+      cj[j] = r;
+      for (int a = j + 1; a < nrow; a++) {
+        double &wi = wk[R[a]];
+        const double l = (cj[a] + sn * wi) / c;
+        wi = c * wi - sn * l;
+        cj[a] = l;
+      }
+      wk[super[s] + j] = 0.0;
+    }
+    if (nrow == w) break;
+    const int parent = R[w];
+    s = col_super[parent];
+    j = parent - super[s];
+  }
+}
+
 }    // namespace FiberNumerics

@@ -27,6 +27,15 @@ class SparseCholesky {
   bool factor(int n, const int *Ap, const int *Ai, const double *Ax);
   // x <- A^-1 x
   void solve(double *x) const;
+  // the factor of A with row and column k replaced by those of the identity
+  // (a row that leaves the active set), from the last factor(): a rank-one
+  // update of the rows after k by L's column k, along k's path in the
+  // elimination tree (Davis & Hager, SIAM J. Matrix Anal. Appl. 26, 621
+  // (2005), row deletion). Always stable (an update, no downdate), and it
+  // costs about the entries of L on that path instead of a factorisation
+  void make_identity_row(int k);
+  // the entries of L that make_identity_row(k) updates (its path's columns)
+  double identity_row_cost(int k) const;
   int size() const { return n; }
   // the last factor() succeeded, for this pattern: its factor stands
   bool factor_of(int n, const int *Ap, const int *Ai) const;
@@ -60,6 +69,7 @@ class SparseCholesky {
   // in the same order) wherever the heap put the buffers
   AlignedVector Lx, C, Dg;
   mutable AlignedVector xb;             // solve(): the rows below a panel
+  std::vector<double> wk;               // make_identity_row(): the update vector, by row (zero between calls)
   static constexpr int WIDE_PANEL = 16;   // solve(): panels this wide by Eigen's kernels
   std::vector<int> relpos, next_row, link_head, link_next;
   void analyze(int n, const int *Ap, const int *Ai);

@@ -374,6 +374,35 @@ TEST(Cluster, RedundantStickingContactsShareTheForce)
   }
 }
 
+// a fifth contact beside the four redundant ones slides: the second pass
+// releases its rows on the regularised factor of the first (at any cost,
+// as above) and solves with the refinement of the regularised factor,
+// like the dense path, which factorises again
+TEST(Cluster, ReleasedRowsOnARegularisedFactor)
+{
+  std::vector<ClusterBody> bodies = {body({0, 0, 0}, {1, 0, 0}), body({0, 0, 0.2}, {1, 0, 0}, {0.3, 0.1, 0})};
+  std::vector<ClusterContact> c;
+  for (const double s : {-0.9, -0.3, 0.3, 0.9, 0.0})
+    c.push_back({0, 1, {s, 0, 0.1}, {s, 0, -0.1}, {0, 0, 1}, 1.0, s == 0.0 ? 0.01 : 50.0, 0.0, Eigen::Vector3d::Zero()});
+  ClusterSolver dense, sparse;
+  sparse.schur_dense_max = 0;
+  sparse.reuse_break_even = 1e-6;
+  ClusterResult rd, rs;
+  dense.solve(still, bodies, {}, c, rd);
+  sparse.solve(still, bodies, {}, c, rs);
+  ASSERT_TRUE(rd.ok && rs.ok);
+  ASSERT_EQ(rs.iterations, 2);
+  EXPECT_EQ(rd.iterations, 2);
+  EXPECT_EQ(rs.factorisations, 2) << "S_AA itself, then regularised; the second pass on that factor";
+  EXPECT_FALSE(rs.contacts[4].stick);
+  for (int k = 0; k < 2; k++) {
+    EXPECT_LT((rd.Fc[k] - rs.Fc[k]).norm(), 1e-10) << k;
+    EXPECT_LT((rd.Tc[k] - rs.Tc[k]).norm(), 1e-10) << k;
+  }
+  for (int k = 0; k < 4; k++) EXPECT_LT(rs.contacts[k].slip.norm(), 1e-12) << k;
+  EXPECT_LT(rs.residual, 1e-12);
+}
+
 TEST(Cluster, ImplicitNormalForce)
 {
   // a compliant normal row (MODEL.md 7.2): the force change dF and the gap
@@ -498,6 +527,40 @@ TEST(Cluster, SparseSchurComplementEqualsTheDenseOne)
   }
   EXPECT_GT(nstick, 0);
   EXPECT_LT(rs.residual, 1e-11);
+}
+
+// the raft with a third of its contacts sliding takes more than one
+// active-set pass: the later passes make the released rows identity rows on
+// the first pass's factor instead of factorising again (here at any cost:
+// the raft's factor is so small that a factorisation is cheaper, which the
+// default break-even sees), and the forces are those of the dense path,
+// which factorises the active rows anew in every pass
+TEST(Cluster, LaterPassesReleaseRowsOnTheFactor)
+{
+  const AmbientFlow flow = shear_flow();
+  for (const double shift : {0.0, 0.02}) {
+    ChainRaft raft(shift);
+    for (size_t c = 0; c < raft.contacts.size(); c += 3) raft.contacts[c].mu_s = 0.01;    // these slide
+    ClusterSolver dense, sparse, by_default;
+    dense.schur_dense_max = 1 << 30;
+    sparse.schur_dense_max = by_default.schur_dense_max = 0;
+    sparse.reuse_break_even = 1e-6;
+    ClusterResult rd, rs, r0;
+    dense.solve(flow, raft.bodies, raft.joints, raft.contacts, rd);
+    sparse.solve(flow, raft.bodies, raft.joints, raft.contacts, rs);
+    by_default.solve(flow, raft.bodies, raft.joints, raft.contacts, r0);
+    ASSERT_TRUE(rd.ok && rs.ok && r0.ok);
+    ASSERT_GE(rs.iterations, 2) << shift;
+    EXPECT_EQ(rs.iterations, rd.iterations) << shift;
+    EXPECT_EQ(rs.factorisations, 1) << shift;
+    EXPECT_EQ(r0.factorisations, r0.iterations) << shift;
+    for (size_t s = 0; s < raft.bodies.size(); s++) {
+      EXPECT_LT((rd.Fc[s] - rs.Fc[s]).norm(), 1e-10 * (1 + rd.Fc[s].norm())) << shift << " " << s;
+      EXPECT_LT((rd.Tc[s] - rs.Tc[s]).norm(), 1e-10 * (1 + rd.Tc[s].norm())) << shift << " " << s;
+    }
+    for (size_t c = 0; c < raft.contacts.size(); c++) EXPECT_EQ(rd.contacts[c].stick, rs.contacts[c].stick);
+    EXPECT_LT(rs.residual, 1e-11) << shift;
+  }
 }
 
 TEST(Cluster, KeptSparseAssemblyIsTheFreshOne)

@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -146,4 +148,69 @@ TEST(SparseCholesky, RefusesIndefiniteAndSingular)
   E(50, 50) = std::nan("");
   upper_columns(E, Ap, Ai, Ax);
   EXPECT_FALSE(chol.factor(52, Ap.data(), Ai.data(), Ax.data()));
+}
+
+// rows made identity rows one after another on the factor (the active-set
+// passes of a friction cluster release contacts): each time the factor is
+// that of A with those rows and columns replaced by the identity's, as a
+// new factorisation of that matrix gives it, in sparse and filling
+// matrices and in the narrow and the wide (blocked) panels; the rows are
+// picked spread over the order, the last included
+TEST(SparseCholesky, IdentityRowsOnTheFactorSolveLikeAFactorOfTheNewMatrix)
+{
+  struct Case {
+    Eigen::MatrixXd A;
+    const char *what;
+  };
+  for (const Case &C : {Case{random_spd(200, 2, 41u), "sparse"}, Case{random_spd(160, 4, 29u), "filling"},
+                        Case{block_arrow(6, 8, 40, 5u), "block arrow"}}) {
+    const int n = static_cast<int>(C.A.rows());
+    std::vector<int> Ap, Ai;
+    std::vector<double> Ax;
+    upper_columns(C.A, Ap, Ai, Ax);
+    SparseCholesky chol;
+    ASSERT_TRUE(chol.factor(n, Ap.data(), Ai.data(), Ax.data())) << C.what;
+    Eigen::MatrixXd A = C.A;
+    for (const int k : {n / 3, 0, n - 1, n / 2, n / 2 + 1, 2 * n / 3}) {
+      chol.make_identity_row(k);
+      A.row(k).setZero();
+      A.col(k).setZero();
+      A(k, k) = 1.0;
+      const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+      Eigen::VectorXd x = b;
+      chol.solve(x.data());
+      const Eigen::VectorXd ref = A.llt().solve(b);
+      const double cond = 1.0 / A.llt().rcond();
+      EXPECT_LE((x - ref).norm(), 100.0 * cond * 1e-16 * ref.norm()) << C.what << ", row " << k;
+      EXPECT_EQ(x(k), b(k)) << C.what << ", row " << k;
+      // the pivots are those of a new factorisation
+      SparseCholesky fresh;
+      upper_columns(A, Ap, Ai, Ax);
+      ASSERT_TRUE(fresh.factor(n, Ap.data(), Ai.data(), Ax.data()));
+      double worst = 0.0;
+      for (int i = 0; i < n; i++) worst = std::max(worst, std::fabs(chol.diagonal(i) / fresh.diagonal(i) - 1.0));
+      EXPECT_LE(worst, 1e-10) << C.what << ", row " << k;
+    }
+  }
+}
+
+// what an identity row costs: the entries of L on its path. In the block
+// arrow, from the first column of a block: the rest of its panel (the
+// block's columns after it, each with the border below), then all of the
+// border's triangle; from the border's first column the rest of the
+// border; the last row has no path
+TEST(SparseCholesky, IdentityRowCostIsItsPathsEntries)
+{
+  const int nb = 6, w = 8, m = 40, n = nb * w + m;
+  std::vector<int> Ap, Ai;
+  std::vector<double> Ax;
+  upper_columns(block_arrow(nb, w, m, 5u), Ap, Ai, Ax);
+  SparseCholesky chol;
+  ASSERT_TRUE(chol.factor(n, Ap.data(), Ai.data(), Ax.data()));
+  ASSERT_EQ(chol.supernodes(), nb + 1);
+  double block_rest = 0.0;
+  for (int j = 1; j < w; j++) block_rest += w + m - j;
+  EXPECT_EQ(chol.identity_row_cost(2 * w), block_rest + m * (m + 1) / 2.0);
+  EXPECT_EQ(chol.identity_row_cost(n - m), m * (m - 1) / 2.0);    // the border's first column: the rest of it
+  EXPECT_EQ(chol.identity_row_cost(n - 1), 0.0);
 }
