@@ -42,7 +42,7 @@ Eigen::Vector3d vec(const double *v)
 FiberSolveExchange::FiberSolveExchange(LAMMPS *lmp, Fix *fix) :
     Pointers(lmp), result(nullptr), friction(nullptr), owner(fix), joint(nullptr), pair(nullptr), nmax(0),
     forward_projection(false), picks_version(-1), picking(false), sparse_forward(false), have_clusters(false),
-    ghost_dx(nullptr)
+    barrier_before_solve(getenv("FIBER_BARRIER") != nullptr), ghost_dx(nullptr)
 {
   for (double &v : virial) v = 0.0;
   wall[0] = wall[1] = 0.0;
@@ -541,7 +541,7 @@ void FiberSolveExchange::run(VelocitySolve &solve, const FiberNumerics::AmbientF
 
   a = {atom->x, atom->f, atom->torque, AtomVecFiberSeg::quat_of(atom), AtomVecFiberSeg::rest_of(atom), atom->radius,
        AtomVecFiberSeg::halflen_of(atom), AtomVecFiberSeg::prev_of(atom), AtomVecFiberSeg::next_of(atom)};
-  if (getenv("FIBER_BARRIER")) MPI_Barrier(world);
+  if (barrier_before_solve) MPI_Barrier(world);
   const double t0 = seconds();
   // 1. ghosts carry their owners' total force and torque
   if (comm->nprocs > 1 && joint) {

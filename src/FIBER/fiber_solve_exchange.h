@@ -99,6 +99,10 @@ class FiberSolveExchange : protected Pointers {
   bool sparse_forward;        // the forward message of force and torque is picked
   void pick_ghosts();
   bool have_clusters;         // the last solve had contact rows (on some rank)
+  // FIBER_BARRIER set (a timing aid of the benchmarks): the ranks meet
+  // before each solve, so that its wall time leaves out the wait for the
+  // slowest rank's force evaluation
+  bool barrier_before_solve;
   double **ghost_dx;          // projection received by ghosts (sent on to further images)
   std::vector<std::int64_t> chain_fiber;    // fiber ID of each chain of the solve
 
