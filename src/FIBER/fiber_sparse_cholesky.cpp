@@ -389,25 +389,30 @@ void SparseCholesky::make_identity_row(int k)
   // supernode to the one of its first row below the diagonal block (the
   // parent column); the rotation of column j by its entry of wk (the
   // standard rank-one Cholesky update), which leaves wk(j) zero
+  // Each panel works on its rows of wk gathered into xb (contiguous, as
+  // its columns are), scattered back before the parent's
   int s = sk, j = kk + 1;
   while (true) {
     const int w = super[s + 1] - super[s], nrow = Rp[s + 1] - Rp[s];
     const int *R = &Ri[Rp[s]];
     double *P = &Lx[Lp[s]];
+    xb.resize(nrow);
+    for (int a = j; a < nrow; a++) xb[a] = wk[R[a]];
+    double *x = xb.data();
     for (; j < w; j++) {
-      const double x = wk[super[s] + j];
-      if (x == 0.0) continue;
+      const double xj = x[j];
+      if (xj == 0.0) continue;
       double *cj = P + static_cast<long>(j) * nrow;
-      const double d = cj[j], r = std::sqrt(d * d + x * x), c = r / d, sn = x / d;
+      const double d = cj[j], r = std::sqrt(d * d + xj * xj), c = r / d, sn = xj / d, ci = 1.0 / c;
       cj[j] = r;
       for (int a = j + 1; a < nrow; a++) {
-        double &wi = wk[R[a]];
-        const double l = (cj[a] + sn * wi) / c;
-        wi = c * wi - sn * l;
+        const double l = (cj[a] + sn * x[a]) * ci;
+        x[a] = c * x[a] - sn * l;
         cj[a] = l;
       }
-      wk[super[s] + j] = 0.0;
     }
+    for (int a = w; a < nrow; a++) wk[R[a]] = x[a];
+    for (int a = 0; a < w; a++) wk[super[s] + a] = 0.0;    // consumed
     if (nrow == w) break;
     const int parent = R[w];
     s = col_super[parent];

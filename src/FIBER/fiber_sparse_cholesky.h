@@ -68,7 +68,7 @@ class SparseCholesky {
   // eight entries, so that Eigen's kernels see the same alignment (and sum
   // in the same order) wherever the heap put the buffers
   AlignedVector Lx, C, Dg;
-  mutable AlignedVector xb;             // solve(): the rows below a panel
+  mutable AlignedVector xb;             // solve(): the rows below a panel; make_identity_row(): its rows
   std::vector<double> wk;               // make_identity_row(): the update vector, by row (zero between calls)
   static constexpr int WIDE_PANEL = 16;   // solve(): panels this wide by Eigen's kernels
   std::vector<int> relpos, next_row, link_head, link_next;
