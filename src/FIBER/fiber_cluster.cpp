@@ -666,25 +666,21 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
     field[Cr.b].setZero();
     if (rows[r].compliance > 0.0) add(r, r, rows[r].compliance);
   }
-  // through the joints of each chain
+  // through the joints of each chain: a chain's couplings are in the order
+  // of their rows, one per row (set_couplings), so those with rows up to
+  // that of the i-th are the first i + 1
   for (int K = 0; K < nchains; K++) {
     const Chain &c = *chains[K];
     if (static_cast<int>(dot_w.size()) < c.n) dot_w.resize(c.n);
-    for (const int q1 : chain_couplings[K]) {
-      const Coupling &P = couplings[q1];
-      dot_with.clear();
-      dot_v.clear();
-      for (const int q2 : chain_couplings[K])
-        if (couplings[q2].row <= P.row) {
-          dot_with.push_back(q2);
-          dot_v.push_back(&pool[couplings[q2].pool]);
-        }
-      dot_out.resize(dot_with.size());
-      c.weighted_dots(&pool[P.pool], P.from, dot_v.data(), static_cast<int>(dot_v.size()), dot_out.data(), dot_w.data());
-      for (size_t k = 0; k < dot_with.size(); k++) {
-        const int q2 = dot_with[k], q = couplings[q2].row;
-        add(P.row, q, P.row == q && q1 != q2 ? -2.0 * dot_out[k] : -dot_out[k]);
-      }
+    const std::vector<int> &list = chain_couplings[K];
+    const int m = static_cast<int>(list.size());
+    dot_v.resize(m);
+    dot_out.resize(m);
+    for (int k = 0; k < m; k++) dot_v[k] = &pool[couplings[list[k]].pool];
+    for (int i = 0; i < m; i++) {
+      const Coupling &P = couplings[list[i]];
+      c.weighted_dots(&pool[P.pool], P.from, dot_v.data(), i + 1, dot_out.data(), dot_w.data());
+      for (int k = 0; k <= i; k++) add(P.row, couplings[list[k]].row, -dot_out[k]);
     }
   }
   if (sparse_S) {

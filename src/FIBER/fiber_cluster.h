@@ -233,8 +233,7 @@ class ClusterSolver {
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;
   std::vector<double> pool;
-  std::vector<int> dot_with;                         // build_schur: couplings of one chain dotted at once
-  std::vector<const double *> dot_v;
+  std::vector<const double *> dot_v;                 // build_schur: the couplings of one chain, dotted at once
   std::vector<double> dot_out, dot_w;
   std::vector<const ClusterBody *> body;
   std::vector<Vec6> V0, V, Vk, g, g_hinge, g_known, gen, field;
