@@ -848,7 +848,7 @@ bool ClusterSolver::released_on_factor() const
 {
   const auto &SW = *schur;
   const int n = static_cast<int>(rows.size());
-  if (SW.factor_call != calls || !SW.chol.factor_of(n, SW.Pp.data(), SW.Pi.data())) return false;
+  if (SW.factor_call != calls) return false;    // S is built once per call: then the factor is of its pattern
   const double factorisation = SW.chol.factor_multiply_adds() / reuse_break_even;
   double cost = 0.0;
   for (int k = 0; k < n; k++) {
