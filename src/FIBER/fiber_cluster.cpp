@@ -332,34 +332,19 @@ void ClusterSolver::select_schur(long long key)
    (sign +1, lever r_b); G of a side is sign (d, r x d)
 ------------------------------------------------------------------------- */
 
-ClusterSolver::Vec6 ClusterSolver::row_velocity(int r, const std::vector<ClusterContact> &contacts, bool side_b) const
+double ClusterSolver::row_times(int r, const std::vector<Vec6> &W) const
 {
-  const ClusterContact &C = contacts[rows[r].contact];
-  const ClusterBody &B = *body[side_b ? C.b : C.a];
-  const Eigen::Vector3d &d = rows[r].d, rd = (side_b ? C.rb : C.ra).cross(d);
-  const double sign = side_b ? 1.0 : -1.0;
-  Vec6 u;
-  u.head<3>() = sign * axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, d);
-  u.tail<3>() = sign * axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, rd);
-  return u;
+  const Row &R = rows[r];
+  return R.d.dot(W[R.b].head<3>()) + R.tb.dot(W[R.b].tail<3>()) - R.d.dot(W[R.a].head<3>()) - R.ta.dot(W[R.a].tail<3>());
 }
 
-double ClusterSolver::row_times(int r, const std::vector<ClusterContact> &contacts, const std::vector<Vec6> &W) const
+void ClusterSolver::add_row_force(int r, double l, std::vector<Vec6> &G) const
 {
-  const ClusterContact &C = contacts[rows[r].contact];
-  const Eigen::Vector3d &d = rows[r].d;
-  return d.dot(W[C.b].head<3>()) + C.rb.cross(d).dot(W[C.b].tail<3>()) - d.dot(W[C.a].head<3>()) -
-      C.ra.cross(d).dot(W[C.a].tail<3>());
-}
-
-void ClusterSolver::add_row_force(int r, const std::vector<ClusterContact> &contacts, double l, std::vector<Vec6> &G) const
-{
-  const ClusterContact &C = contacts[rows[r].contact];
-  const Eigen::Vector3d &d = rows[r].d;
-  G[C.b].head<3>() += l * d;
-  G[C.b].tail<3>() += l * C.rb.cross(d);
-  G[C.a].head<3>() -= l * d;
-  G[C.a].tail<3>() -= l * C.ra.cross(d);
+  const Row &R = rows[r];
+  G[R.b].head<3>() += l * R.d;
+  G[R.b].tail<3>() += l * R.tb;
+  G[R.a].head<3>() -= l * R.d;
+  G[R.a].tail<3>() -= l * R.ta;
 }
 
 void ClusterSolver::chain_rows(int K, const std::vector<Vec6> &W, double *out) const
@@ -510,6 +495,25 @@ void ClusterSolver::set_rows(const std::vector<ClusterContact> &contacts)
         rows.push_back({c, false, tangents[c].col(t), 0.0, -tangents[c].col(t).dot(C.image_velocity), false});
     }
   }
+  // each row's torque arms and the velocities M G^T of its sides, used by
+  // every product of the solve
+  const int nr = static_cast<int>(rows.size());
+  row_u.resize(2 * static_cast<size_t>(nr));
+  for (int r = 0; r < nr; r++) {
+    Row &R = rows[r];
+    const ClusterContact &C = contacts[R.contact];
+    R.a = C.a;
+    R.b = C.b;
+    R.ta = C.ra.cross(R.d);
+    R.tb = C.rb.cross(R.d);
+    for (int side = 0; side < 2; side++) {
+      const ClusterBody &B = *body[side ? C.b : C.a];
+      const double sign = side ? 1.0 : -1.0;
+      Vec6 &u = row_u[2 * static_cast<size_t>(r) + side];
+      u.head<3>() = sign * axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, R.d);
+      u.tail<3>() = sign * axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, side ? R.tb : R.ta);
+    }
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -553,10 +557,10 @@ void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
       if (pool.size() < used) pool.resize(2 * used);
       double *y = &pool[at];
       std::fill(y, y + c.n, 0.0);
-      add_body_rows(c, s, row_velocity(r, contacts, side == 1), y);
+      add_body_rows(c, s, row_velocity(r, side == 1), y);
       int lo = s - c.first;
       if (side == 0 && body_chain[C.b] == K) {    // the other side on the same fiber
-        add_body_rows(c, C.b, row_velocity(r, contacts, true), y);
+        add_body_rows(c, C.b, row_velocity(r, true), y);
         lo = std::min(lo, C.b - c.first);
       }
       c.forward(y, std::max(lo - 1, 0));
@@ -651,7 +655,7 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
   }
   for (int r = 0; r < nr; r++) {
     const ClusterContact &Cr = contacts[rows[r].contact];
-    const Vec6 ua = row_velocity(r, contacts, false), ub = row_velocity(r, contacts, true);
+    const Vec6 &ua = row_velocity(r, false), &ub = row_velocity(r, true);
     field[Cr.a] += ua;
     field[Cr.b] += ub;
     for (const int s : {Cr.a, Cr.b})
@@ -660,7 +664,7 @@ void ClusterSolver::build_schur(const std::vector<ClusterContact> &contacts)
         if (q > r) break;
         if (row_seen[q] == r) continue;    // shares both bodies with r: once
         row_seen[q] = r;
-        add(r, q, row_times(q, contacts, field));
+        add(r, q, row_times(q, field));
       }
     field[Cr.a].setZero();
     field[Cr.b].setZero();
@@ -950,7 +954,7 @@ void ClusterSolver::schur_times_through_bodies(const double *x, double *out) con
   const std::vector<ClusterContact> &contacts = *contacts_now;
   free_g.assign(nb, Vec6::Zero());
   for (int r = 0; r < nr; r++)
-    if (SW.active[SW.rank[r]]) add_row_force(r, contacts, x[SW.rank[r]], free_g);
+    if (SW.active[SW.rank[r]]) add_row_force(r, x[SW.rank[r]], free_g);
   mobility_times(free_g, free_u);
   std::fill(free_g.begin(), free_g.end(), Vec6::Zero());
   free_y.resize(zJ.size());
@@ -965,7 +969,7 @@ void ClusterSolver::schur_times_through_bodies(const double *x, double *out) con
   for (int s = 0; s < nb; s++) free_u[s] -= free_w[s];
   for (int r = 0; r < nr; r++) {
     const int k = SW.rank[r];
-    out[k] = SW.active[k] ? row_times(r, contacts, free_u) + rows[r].compliance * x[k] : x[k];
+    out[k] = SW.active[k] ? row_times(r, free_u) + rows[r].compliance * x[k] : x[k];
   }
 }
 
@@ -998,7 +1002,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
     for (int s = 0; s < nb; s++) V[s] += Vk[s];
     // contacts: b_r = rhs_r - J_r Vk - B(:, r)^T z = rhs_r - J_r (Vk + M J^T z)
     b_contact.resize(nr);
-    for (int r = 0; r < nr; r++) b_contact[r] = rows[r].rhs - row_times(r, contacts, V);
+    for (int r = 0; r < nr; r++) b_contact[r] = rows[r].rhs - row_times(r, V);
     known_changed = false;
   } else {
     g = g_known;    // Vk, zJ and b_contact are the last pass's
@@ -1060,7 +1064,7 @@ void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contact
   const int nb = static_cast<int>(body.size()), nr = static_cast<int>(rows.size());
   gen.assign(nb, Vec6::Zero());
   for (int r = 0; r < nr; r++)
-    if (rows[r].active) add_row_force(r, contacts, lambda_contact[r], gen);
+    if (rows[r].active) add_row_force(r, lambda_contact[r], gen);
   mobility_times(gen, V);
   for (int s = 0; s < nb; s++) V[s] += Vk[s];
   for (int K = 0; K < nchains; K++) {
@@ -1100,7 +1104,7 @@ double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
   }
   for (int r = 0; r < static_cast<int>(rows.size()); r++)
     if (rows[r].active)
-      res = std::max(res, std::fabs(row_times(r, contacts, V) + rows[r].compliance * lambda_contact[r] - rows[r].rhs));
+      res = std::max(res, std::fabs(row_times(r, V) + rows[r].compliance * lambda_contact[r] - rows[r].rhs));
   return res;
 }
 

@@ -179,6 +179,8 @@ class ClusterSolver {
     Eigen::Vector3d d;             // direction (n, or a tangent)
     double compliance, rhs;        // c of the row; rhs = -d.u_img
     bool active;
+    int a, b;                      // the contact's bodies
+    Eigen::Vector3d ta, tb;        // r_a x d, r_b x d: the row's torque arms, once per solve
   };
   struct Coupling {                // row r on chain K: Yt = L_K^-1 B_K(:, r) at pool
     int chain, row;
@@ -201,11 +203,11 @@ class ClusterSolver {
   void finish(const std::vector<ClusterContact> &contacts, ClusterResult &out);
 
   // helpers
-  Vec6 row_velocity(int r, const std::vector<ClusterContact> &contacts, bool side_b) const;    // u = M G^T of a side
-  double row_times(int r, const std::vector<ClusterContact> &contacts, const std::vector<Vec6> &V) const;
+  const Vec6 &row_velocity(int r, bool side_b) const { return row_u[2 * r + (side_b ? 1 : 0)]; }    // u = M G^T of a side
+  double row_times(int r, const std::vector<Vec6> &V) const;
   void chain_rows(int K, const std::vector<Vec6> &V, double *out) const;    // J_K V
   void add_chain_forces(int K, const double *lambda, std::vector<Vec6> &gen) const;    // += J_K^T lambda
-  void add_row_force(int r, const std::vector<ClusterContact> &contacts, double l, std::vector<Vec6> &gen) const;
+  void add_row_force(int r, double l, std::vector<Vec6> &gen) const;
   void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;
   void known_forces(const std::vector<ClusterContact> &contacts);
   bool solve_active(int na);
@@ -230,6 +232,7 @@ class ClusterSolver {
   std::vector<int> body_row_start, body_rows, body_row_fill, row_seen;    // contact rows of each body
   std::vector<int> contact_group;    // the two fibers (or unjointed bodies) of each contact
   std::vector<Row> rows;
+  std::vector<Vec6> row_u;           // M G^T of each row's sides a, b: [2 r], [2 r + 1]
   std::vector<std::vector<int>> chain_couplings;
   std::vector<Coupling> couplings;
   std::vector<double> pool;
