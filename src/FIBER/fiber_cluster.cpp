@@ -81,11 +81,40 @@ struct ClusterSolver::SchurWork {
   // by position: the solution of the last sparse solve, where the
   // iterations on the kept factor start (the same pattern: the same rows)
   std::vector<double> x_last;
+  // the final solutions of the two calls before the last one's, and the
+  // order (set_order) that each of the three is in
+  std::vector<double> x_prev1, x_prev2;
+  unsigned long long x_last_call = 0;
+  int order_stamp = 0, x_stamp[3] = {-1, -1, -1};
+  template <class V> void keep_solution(const V &x, unsigned long long call)
+  {
+    if (call != x_last_call) {
+      x_prev2.swap(x_prev1);
+      x_prev1.swap(x_last);
+      x_stamp[2] = x_stamp[1];
+      x_stamp[1] = x_stamp[0];
+      x_last_call = call;
+    }
+    x_last.assign(x.begin(), x.end());
+    x_stamp[0] = order_stamp;
+  }
+  // the start of a call's first iterations, lam_k ~ lam_k-1 + (lam_k-2 -
+  // lam_k-3): exact where the solutions move linearly from call to call,
+  // and where they alternate as heun's two solves do (the second one a full
+  // step ahead of the first, the next step's first O(dt^2) beside it)
+  bool extrapolates(int n, unsigned long long call) const
+  {
+    return call != x_last_call && static_cast<int>(x_prev2.size()) == n && static_cast<int>(x_prev1.size()) == n &&
+        x_stamp[0] == order_stamp && x_stamp[1] == order_stamp && x_stamp[2] == order_stamp;
+  }
   void forget_factor()
   {
     chol.forget();
     cg_last = failures = skip = 0;
     x_last.clear();
+    x_prev1.clear();
+    x_prev2.clear();
+    x_stamp[0] = x_stamp[1] = x_stamp[2] = -1;
   }
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
   std::vector<int> row_start;                        // rows of each contact
@@ -614,6 +643,7 @@ bool ClusterSolver::order_schur(const std::vector<ClusterContact> &contacts)
     if (SW.signature != SW.ordered_signature) {
       SW.set_order(nc, contact_group);
       SW.ordered_signature = SW.signature;
+      SW.order_stamp++;    // the positions of the rows change
     }
   }
   return SW.signature == SW.assembled_signature;
@@ -838,7 +868,7 @@ bool ClusterSolver::solve_active(int na)
     SW.chol.solve(res.data());
     x += res;
   }
-  SW.x_last.assign(lambda_active.begin(), lambda_active.end());
+  SW.keep_solution(lambda_active, calls);
   return true;
 }
 
@@ -924,9 +954,13 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   // from the last solution of this cluster (the last pass, or the other
   // solve of the heun step: S and b have moved by a step or less), its
   // rows released since at 0; it saves about one iteration in three on a
-  // settled floc (bench/README.md, part 1d)
+  // settled floc (bench/README.md, part 1d). A call's first pass starts
+  // from the last three calls' solutions extrapolated where they are in
+  // this order: a quarter of the iterations fewer again on that floc
   const bool start = static_cast<int>(SW.x_last.size()) == n;
-  if (start)
+  if (start && extrapolate_start && SW.extrapolates(n, calls))
+    for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? SW.x_last[k] + (SW.x_prev1[k] - SW.x_prev2[k]) : 0.0;
+  else if (start)
     for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? SW.x_last[k] : 0.0;
   const int it = conjugate_gradients(n, times, precondition, b_active.data(), lambda_active.data(), reuse_tolerance,
                                      limit, SW.cg, start);
@@ -937,7 +971,7 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   SW.failures = 0;
   cg_iterations += it;
   SW.cg_last = it;
-  SW.x_last.assign(lambda_active.begin(), lambda_active.end());
+  SW.keep_solution(lambda_active, calls);
   return true;
 }
 

@@ -162,6 +162,9 @@ class ClusterSolver {
   // dense floc of bench_floc, bench/README.md)
   static constexpr double REUSE_BREAK_EVEN = 4.5;
   double reuse_break_even = REUSE_BREAK_EVEN;
+  // the iterations of a call start from the last three calls' solutions
+  // extrapolated (SchurWork::extrapolates), else from the last one
+  bool extrapolate_start = true;
   static constexpr int MIN_ITERATIONS = 4;   // iterate on a kept factor only if a factorisation costs this many
 
   ClusterSolver();

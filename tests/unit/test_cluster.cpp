@@ -614,6 +614,41 @@ TEST(Cluster, KeptFactorSolvesLikeANewFactorisation)
   }
 }
 
+TEST(Cluster, KeptFactorStartsFromTheLastSolutionsExtrapolated)
+{
+  // a raft moved by the same shift from solve to solve: from the fourth
+  // solve on, the iterations start from the last three solutions
+  // extrapolated (exact for a linear motion, to O(shift^2) here) and take
+  // fewer of them than from the last solution alone; the forces are those
+  // of a new factorisation to the tolerance times the condition of S
+  ClusterSolver extrapolating, from_last;
+  iterate_on_kept_factors(extrapolating);
+  iterate_on_kept_factors(from_last);
+  from_last.extrapolate_start = false;
+  int fewer = 0;
+  for (int k = 0; k < 7; k++) {
+    const double shift = 0.002 * k;
+    const ChainRaft raft(shift);
+    ClusterResult re, rl, rf;
+    solve_beside_a_fresh_solver(extrapolating, raft, 7, re, rf);
+    from_last.solve(shear_flow(), raft.bodies, raft.joints, raft.contacts, rl, nullptr, 7);
+    ASSERT_TRUE(re.ok && rl.ok && rf.ok);
+    EXPECT_EQ(re.iterations, 1) << "every contact sticks: one pass";
+    if (k > 0) {
+      EXPECT_EQ(re.factorisations, 0) << k;
+      EXPECT_EQ(rl.factorisations, 0) << k;
+    }
+    if (k < 3) EXPECT_EQ(re.cg_iterations, rl.cg_iterations) << k << ": nothing to extrapolate from yet";
+    else fewer += re.cg_iterations < rl.cg_iterations;
+    for (size_t s = 0; s < raft.bodies.size(); s++) {
+      EXPECT_LT((re.Fc[s] - rf.Fc[s]).norm(), 1e-9 * (1 + rf.Fc[s].norm())) << k << " " << s;
+      EXPECT_LT((re.Tc[s] - rf.Tc[s]).norm(), 1e-9 * (1 + rf.Tc[s].norm())) << k << " " << s;
+    }
+    EXPECT_LT(re.residual, 1e-9);
+  }
+  EXPECT_EQ(fewer, 4) << "fewer iterations in every extrapolated solve";
+}
+
 TEST(Cluster, KeptFactorThatFailsBuildsSAndFactorises)
 {
   // iterations that cannot reach their tolerance (1e-30) in the limit: the
