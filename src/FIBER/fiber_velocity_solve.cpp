@@ -204,12 +204,14 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
   cjoints.clear();
   ccontacts.clear();
   cbody_of.clear();
+  if (cbody_index.size() < bodies.size()) cbody_index.resize(bodies.size(), -1);
   for (int k = k0; k < k1; k++) {
     const int c = cluster_chains[k];
     const int first = chain_first[c], n = chain_length(c);
     const int base = static_cast<int>(cbodies.size());
     for (int s = 0; s < n; s++) {
       const ChainLink &L = bodies[first + s];
+      cbody_index[first + s] = static_cast<int>(cbody_of.size());
       cbody_of.push_back(first + s);
       cbodies.push_back({L.x, L.p, L.l, L.m, L.F, L.T});
       if (s == 0) continue;
@@ -226,17 +228,18 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
       st.joints++;
     }
   }
-  // body index -> index in the cluster: bodies of one chain are consecutive
+  // each contact's bodies by their index in the cluster (cbody_index)
   ccontact_of.clear();
   for (int k = q0; k < q1; k++) {
     const int q = cluster_contacts[k];
     const ClusterContact &C = contacts[q];
     ClusterContact L = C;
-    L.a = static_cast<int>(std::lower_bound(cbody_of.begin(), cbody_of.end(), C.a) - cbody_of.begin());
-    L.b = static_cast<int>(std::lower_bound(cbody_of.begin(), cbody_of.end(), C.b) - cbody_of.begin());
+    L.a = cbody_index[C.a];
+    L.b = cbody_index[C.b];
     ccontacts.push_back(L);
     ccontact_of.push_back(q);
   }
+  for (const int b : cbody_of) cbody_index[b] = -1;
   // the heun predictor starts from the active set of the step's first solve:
   // within a step contacts only leave it (MODEL.md 7.5, algorithm A); each
   // contact by its identity (the contact set of the predictor's force

@@ -148,6 +148,7 @@ class VelocitySolve {
   std::vector<ClusterJoint> cjoints;
   std::vector<ClusterContact> ccontacts;
   std::vector<int> cbody_of, ccontact_of, cluster_chains, cluster_contacts;
+  std::vector<int> cbody_index;    // body -> its index in the cluster being gathered; -1 between clusters
   std::vector<ContactState> cstart;
   ClusterResult cresult;
 
