@@ -160,6 +160,40 @@ template <int B> void forward_block_tridiagonal(int n, const TridiagonalFactor<B
   }
 }
 
+// four forward sweeps at once, x[c] <- L^-1 x[c], each x[c] zero before
+// block j0 (so is its result): the same operations on each as
+// forward_block_tridiagonal's, with the four interleaved, whose independent
+// chains hide the latency of the pivots' substitutions (one sweep alone
+// waits on each row's sum)
+template <int B> void forward_block_tridiagonal4(int n, const TridiagonalFactor<B> *f, double *const *x, int j0)
+{
+  constexpr int W = 4;
+  double *v[W] = {x[0], x[1], x[2], x[3]};
+  double t[B][W];
+  for (int j = j0; j < n; j++) {
+    const PivotFactor<B> &P = f[j].pivot;
+    if (j > j0) {    // x_j -= Z_j^T D_(j-1)^-1 x_(j-1)
+      const auto &Z = f[j].Z;
+      for (int i = 0; i < B; i++) {
+        double s[W];
+        for (int c = 0; c < W; c++) s[c] = v[c][B * j + i];
+        for (int k = 0; k < B; k++)
+          for (int c = 0; c < W; c++) s[c] -= Z(k, i) * t[k][c];
+        for (int c = 0; c < W; c++) v[c][B * j + i] = s[c];
+      }
+    }
+    for (int i = 1; i < B; i++) {    // L_j^-1
+      double s[W];
+      for (int c = 0; c < W; c++) s[c] = v[c][B * j + i];
+      for (int k = 0; k < i; k++)
+        for (int c = 0; c < W; c++) s[c] -= P.L[i][k] * v[c][B * j + k];
+      for (int c = 0; c < W; c++) v[c][B * j + i] = s[c];
+    }
+    for (int i = 0; i < B; i++)    // D_j^-1 x_j for the next block
+      for (int c = 0; c < W; c++) t[i][c] = v[c][B * j + i] * P.inv[i];
+  }
+}
+
 // out[k] = u^T D^-1 v_k for m forward sweeps v_k, u zero before block j0:
 // w = D^-1 u once, then four sums at a time (independent chains of
 // additions: one alone is bound by the latency of the add), each in the

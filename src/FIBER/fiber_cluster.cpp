@@ -291,6 +291,11 @@ struct ClusterSolver::Chain {
     if (B == 6) forward_block_tridiagonal<6>(nbody - 1, f6.data(), x, j0);
     else forward_block_tridiagonal<3>(nbody - 1, f3.data(), x, j0);
   }
+  void forward4(double *const *x, int j0) const    // four at once, each zero before block j0
+  {
+    if (B == 6) forward_block_tridiagonal4<6>(nbody - 1, f6.data(), x, j0);
+    else forward_block_tridiagonal4<3>(nbody - 1, f3.data(), x, j0);
+  }
   // u^T D^-1 v_k of forward sweeps (u zero before block j0), w: workspace of n
   void weighted_dots(const double *u, int j0, const double *const *v, int m, double *out, double *w) const
   {
@@ -592,10 +597,30 @@ void ClusterSolver::set_couplings(const std::vector<ClusterContact> &contacts)
         add_body_rows(c, C.b, row_velocity(r, true), y);
         lo = std::min(lo, C.b - c.first);
       }
-      c.forward(y, std::max(lo - 1, 0));
       chain_couplings[K].push_back(static_cast<int>(couplings.size()));
       couplings.push_back({K, r, at, std::max(lo - 1, 0)});
     }
+  }
+  // Yt = L_K^-1 B_K(:, r): a chain's couplings four at a time, in the order
+  // of the joint they start at (a group sweeps from its first one's: the
+  // others are zero there, and stay so, exactly)
+  for (int K = 0; K < nchains; K++) {
+    const Chain &c = *chains[K];
+    sweep_order = chain_couplings[K];
+    const int m = static_cast<int>(sweep_order.size());
+    for (int i = 1; i < m; i++) {    // insertion sort: a dozen couplings, no buffer
+      const int u = sweep_order[i];
+      int j = i;
+      for (; j > 0 && couplings[sweep_order[j - 1]].from > couplings[u].from; j--) sweep_order[j] = sweep_order[j - 1];
+      sweep_order[j] = u;
+    }
+    int k = 0;
+    for (; k + 4 <= m; k += 4) {
+      double *x[4];
+      for (int q = 0; q < 4; q++) x[q] = &pool[couplings[sweep_order[k + q]].pool];
+      c.forward4(x, couplings[sweep_order[k]].from);
+    }
+    for (; k < m; k++) c.forward(&pool[couplings[sweep_order[k]].pool], couplings[sweep_order[k]].from);
   }
 }
 

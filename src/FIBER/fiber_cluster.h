@@ -237,6 +237,7 @@ class ClusterSolver {
   std::vector<Row> rows;
   std::vector<Vec6> row_u;           // M G^T of each row's sides a, b: [2 r], [2 r + 1]
   std::vector<std::vector<int>> chain_couplings;
+  std::vector<int> sweep_order;    // set_couplings: one chain's couplings by their first joint
   std::vector<Coupling> couplings;
   std::vector<double> pool;
   std::vector<const double *> dot_v;                 // build_schur: the couplings of one chain, dotted at once

@@ -147,6 +147,45 @@ TEST(BlockTridiagonal, WeightedDotsOfForwardSweepsAreTheInverseForm)
     }
 }
 
+template <int B> void check_four_sweeps(int n, std::mt19937 &rng)
+{
+  // four forward sweeps at once from the first one's block: each the single
+  // sweep from its own (to the round-off of another order of the sums),
+  // and exactly zero where it started zero
+  const RandomChain c(n, rng);
+  const int nj = n - 1;
+  BlockTridiagonal<B> W;
+  W.resize(nj);
+  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
+  std::vector<TridiagonalFactor<B>> f(nj);
+  ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f.data()));
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int j0 = nj / 3, starts[4] = {j0, j0, std::min(j0 + 1, nj - 1), nj - 1};
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(B * nj, 4);
+  for (int q = 0; q < 4; q++)
+    for (int i = B * starts[q]; i < B * nj; i++) X(i, q) = g(rng);
+  Eigen::MatrixXd one = X, four = X;
+  double *x[4];
+  for (int q = 0; q < 4; q++) {
+    forward_block_tridiagonal<B>(nj, f.data(), one.col(q).data(), starts[q]);
+    x[q] = four.col(q).data();
+  }
+  forward_block_tridiagonal4<B>(nj, f.data(), x, j0);
+  for (int q = 0; q < 4; q++) {
+    for (int i = 0; i < B * starts[q]; i++) EXPECT_EQ(four(i, q), 0.0) << n << " " << q << " " << i;
+    EXPECT_LT((four.col(q) - one.col(q)).norm(), 1e-13 * one.col(q).norm()) << n << " " << q;
+  }
+}
+
+TEST(BlockTridiagonal, FourForwardSweepsAtOnceAreFourSweeps)
+{
+  std::mt19937 rng(6);
+  for (int n : {2, 3, 5, 20}) {
+    check_four_sweeps<3>(n, rng);
+    check_four_sweeps<6>(n, rng);
+  }
+}
+
 TEST(BlockTridiagonal, ReportsIndefinitePivot)
 {
   BlockTridiagonal<3> W;
