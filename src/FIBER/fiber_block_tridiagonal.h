@@ -194,6 +194,54 @@ template <int B> void forward_block_tridiagonal4(int n, const TridiagonalFactor<
   }
 }
 
+// four systems of n blocks solved at once, x[c] = W_c^-1 x[c] with the
+// factor f[c] (four fibers of one length): the operations of
+// solve_block_tridiagonal on each, interleaved as in the sweeps above
+template <int B> void solve_block_tridiagonal4(int n, const TridiagonalFactor<B> *const *f, double *const *x)
+{
+  constexpr int W = 4;
+  double t[B][W];
+  for (int j = 0; j < n; j++) {    // forward: w_j = L_j^-1 (b_j - Z_j^T D_(j-1)^-1 w_(j-1))
+    if (j > 0) {
+      for (int i = 0; i < B; i++)
+        for (int c = 0; c < W; c++) t[i][c] = x[c][B * (j - 1) + i] * f[c][j - 1].pivot.inv[i];
+      for (int i = 0; i < B; i++) {
+        double s[W];
+        for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
+        for (int k = 0; k < B; k++)
+          for (int c = 0; c < W; c++) s[c] -= f[c][j].Z(k, i) * t[k][c];
+        for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
+      }
+    }
+    for (int i = 1; i < B; i++) {
+      double s[W];
+      for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
+      for (int k = 0; k < i; k++)
+        for (int c = 0; c < W; c++) s[c] -= f[c][j].pivot.L[i][k] * x[c][B * j + k];
+      for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
+    }
+  }
+  for (int j = n - 1; j >= 0; j--) {    // backward: x_j = L_j^-T D_j^-1 (w_j - Z_(j+1) x_(j+1))
+    if (j + 1 < n)
+      for (int i = 0; i < B; i++) {
+        double s[W];
+        for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
+        for (int k = 0; k < B; k++)
+          for (int c = 0; c < W; c++) s[c] -= f[c][j + 1].Z(i, k) * x[c][B * (j + 1) + k];
+        for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
+      }
+    for (int i = 0; i < B; i++)
+      for (int c = 0; c < W; c++) x[c][B * j + i] *= f[c][j].pivot.inv[i];
+    for (int i = B - 2; i >= 0; i--) {
+      double s[W];
+      for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
+      for (int k = i + 1; k < B; k++)
+        for (int c = 0; c < W; c++) s[c] -= f[c][j].pivot.L[k][i] * x[c][B * j + k];
+      for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
+    }
+  }
+}
+
 // out[k] = u^T D^-1 v_k for m forward sweeps v_k, u zero before block j0:
 // w = D^-1 u once, then four sums at a time (independent chains of
 // additions: one alone is bound by the latency of the add), each in the

@@ -291,6 +291,17 @@ struct ClusterSolver::Chain {
     if (B == 6) forward_block_tridiagonal<6>(nbody - 1, f6.data(), x, j0);
     else forward_block_tridiagonal<3>(nbody - 1, f3.data(), x, j0);
   }
+  static void solve4(const Chain *const *c, double *const *x)    // four chains of one length and block size
+  {
+    const int nj = c[0]->nbody - 1;
+    if (c[0]->B == 6) {
+      const TridiagonalFactor<6> *f[4] = {c[0]->f6.data(), c[1]->f6.data(), c[2]->f6.data(), c[3]->f6.data()};
+      solve_block_tridiagonal4<6>(nj, f, x);
+    } else {
+      const TridiagonalFactor<3> *f[4] = {c[0]->f3.data(), c[1]->f3.data(), c[2]->f3.data(), c[3]->f3.data()};
+      solve_block_tridiagonal4<3>(nj, f, x);
+    }
+  }
   void forward4(double *const *x, int j0) const    // four at once, each zero before block j0
   {
     if (B == 6) forward_block_tridiagonal4<6>(nbody - 1, f6.data(), x, j0);
@@ -412,6 +423,45 @@ void ClusterSolver::mobility_times(const std::vector<Vec6> &G, std::vector<Vec6>
     out[s].head<3>() = axial_tensor_apply(B.p, B.m.mu_t_par, B.m.mu_t_perp, G[s].head<3>());
     out[s].tail<3>() = axial_tensor_apply(B.p, B.m.mu_r_par, B.m.mu_r_perp, G[s].tail<3>());
   }
+}
+
+/* x_K = W_K^-1 r_K for the chains with select(K): prepare(K, x) writes r_K
+   into x (the chain's rows of a vector at its offset), finish(K, x) reads
+   the solution; four chains of one length and block size are solved at
+   once (solve_block_tridiagonal4), the others one by one */
+
+template <class Select, class Prepare, class Finish>
+void ClusterSolver::solve_chains(double *x, const Select &select, const Prepare &prepare, const Finish &finish) const
+{
+  int pending[4], np = 0;
+  const auto flush_singles = [&]() {
+    for (int q = 0; q < np; q++) {
+      const int K = pending[q];
+      double *xk = x + chains[K]->off;
+      prepare(K, xk);
+      chains[K]->solve(xk);
+      finish(K, xk);
+    }
+    np = 0;
+  };
+  for (int K = 0; K < nchains; K++) {
+    if (!select(K)) continue;
+    const Chain &c = *chains[K];
+    if (np > 0 && (chains[pending[0]]->B != c.B || chains[pending[0]]->nbody != c.nbody)) flush_singles();
+    pending[np++] = K;
+    if (np < 4) continue;
+    const Chain *group[4];
+    double *xs[4];
+    for (int q = 0; q < 4; q++) {
+      group[q] = chains[pending[q]];
+      xs[q] = x + group[q]->off;
+      prepare(pending[q], xs[q]);
+    }
+    Chain::solve4(group, xs);
+    for (int q = 0; q < 4; q++) finish(pending[q], xs[q]);
+    np = 0;
+  }
+  flush_singles();
 }
 
 /* ----------------------------------------------------------------------
@@ -1017,13 +1067,9 @@ void ClusterSolver::schur_times_through_bodies(const double *x, double *out) con
   mobility_times(free_g, free_u);
   std::fill(free_g.begin(), free_g.end(), Vec6::Zero());
   free_y.resize(zJ.size());
-  for (int K = 0; K < nchains; K++) {
-    if (!chain_has_rows[K]) continue;
-    double *y = &free_y[chains[K]->off];
-    chain_rows(K, free_u, y);
-    chains[K]->solve(y);
-    add_chain_forces(K, y, free_g);
-  }
+  solve_chains(
+      free_y.data(), [this](int K) { return chain_has_rows[K] != 0; },
+      [&](int K, double *y) { chain_rows(K, free_u, y); }, [&](int K, const double *y) { add_chain_forces(K, y, free_g); });
   mobility_times(free_g, free_w);
   for (int s = 0; s < nb; s++) free_u[s] -= free_w[s];
   for (int r = 0; r < nr; r++) {
@@ -1049,14 +1095,14 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
     for (int s = 0; s < nb; s++) Vk[s] += V0[s];
     // joints alone: z_K = W_K^-1 (rhs_K - J_K Vk); their velocities M J^T z
     gen.assign(nb, Vec6::Zero());
-    for (int K = 0; K < nchains; K++) {
-      const Chain &c = *chains[K];
-      double *z = &zJ[c.off];
-      chain_rows(K, Vk, z);
-      for (int i = 0; i < c.n; i++) z[i] = rhsJ[c.off + i] - z[i];
-      c.solve(z);
-      add_chain_forces(K, z, gen);
-    }
+    solve_chains(
+        zJ.data(), [](int) { return true; },
+        [&](int K, double *z) {
+          chain_rows(K, Vk, z);
+          const int off = chains[K]->off;
+          for (int i = 0; i < chains[K]->n; i++) z[i] = rhsJ[off + i] - z[i];
+        },
+        [&](int K, const double *z) { add_chain_forces(K, z, gen); });
     mobility_times(gen, V);
     for (int s = 0; s < nb; s++) V[s] += Vk[s];
     // contacts: b_r = rhs_r - J_r Vk - B(:, r)^T z = rhs_r - J_r (Vk + M J^T z)
@@ -1127,17 +1173,20 @@ void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contact
   mobility_times(gen, V);
   for (int s = 0; s < nb; s++) V[s] += Vk[s];
   for (int K = 0; K < nchains; K++) {
+    if (chain_has_rows[K]) continue;
     const Chain &c = *chains[K];
     double *l = &lamJ[c.off];
-    if (!chain_has_rows[K]) {
-      std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
-    } else {
-      chain_rows(K, V, l);
-      for (int i = 0; i < c.n; i++) l[i] = rhsJ[c.off + i] - l[i];
-      c.solve(l);
-    }
+    std::copy(&zJ[c.off], &zJ[c.off] + c.n, l);
     add_chain_forces(K, l, gen);
   }
+  solve_chains(
+      lamJ.data(), [this](int K) { return chain_has_rows[K] != 0; },
+      [&](int K, double *l) {
+        chain_rows(K, V, l);
+        const int off = chains[K]->off;
+        for (int i = 0; i < chains[K]->n; i++) l[i] = rhsJ[off + i] - l[i];
+      },
+      [&](int K, const double *l) { add_chain_forces(K, l, gen); });
   // generalised constraint forces and the velocities
   for (int s = 0; s < nb; s++) g[s] += gen[s];
   mobility_times(gen, V);

@@ -212,6 +212,8 @@ class ClusterSolver {
   void add_chain_forces(int K, const double *lambda, std::vector<Vec6> &gen) const;    // += J_K^T lambda
   void add_row_force(int r, double l, std::vector<Vec6> &gen) const;
   void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;
+  template <class Select, class Prepare, class Finish>
+  void solve_chains(double *x, const Select &select, const Prepare &prepare, const Finish &finish) const;
   void known_forces(const std::vector<ClusterContact> &contacts);
   bool solve_active(int na);
   bool solve_on_kept_factor(int n);

@@ -186,6 +186,46 @@ TEST(BlockTridiagonal, FourForwardSweepsAtOnceAreFourSweeps)
   }
 }
 
+template <int B> void check_four_solves(int n, std::mt19937 &rng)
+{
+  // four chains of one length solved at once: each system W_c x = b_c to
+  // round-off, as one solve of its own gives it
+  const int nj = n - 1;
+  std::vector<std::vector<TridiagonalFactor<B>>> f(4, std::vector<TridiagonalFactor<B>>(nj));
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd X(B * nj, 4), b(B * nj, 4), dense_x(B * nj, 4);
+  const TridiagonalFactor<B> *fs[4];
+  double *xs[4];
+  for (int c = 0; c < 4; c++) {
+    const RandomChain chain(n, rng);
+    BlockTridiagonal<B> W;
+    W.resize(nj);
+    assemble_chain_matrix<B>(n, chain.pieces.data(), chain.C.data(), W.diag.data(), W.lower.data());
+    ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f[c].data()));
+    for (int i = 0; i < B * nj; i++) b(i, c) = g(rng);
+    dense_x.col(c) = chain.dense(B).ldlt().solve(b.col(c));
+    fs[c] = f[c].data();
+    X.col(c) = b.col(c);
+    xs[c] = X.col(c).data();
+  }
+  solve_block_tridiagonal4<B>(nj, fs, xs);
+  for (int c = 0; c < 4; c++) {
+    Eigen::VectorXd one = b.col(c);
+    solve_block_tridiagonal<B>(nj, f[c].data(), one.data());
+    EXPECT_LT((X.col(c) - one).norm(), 1e-13 * one.norm()) << n << " " << c;
+    EXPECT_LT((X.col(c) - dense_x.col(c)).norm(), 1e-9 * dense_x.col(c).norm()) << n << " " << c;
+  }
+}
+
+TEST(BlockTridiagonal, FourSolvesAtOnceAreFourSolves)
+{
+  std::mt19937 rng(7);
+  for (int n : {2, 3, 5, 20}) {
+    check_four_solves<3>(n, rng);
+    check_four_solves<6>(n, rng);
+  }
+}
+
 TEST(BlockTridiagonal, ReportsIndefinitePivot)
 {
   BlockTridiagonal<3> W;
