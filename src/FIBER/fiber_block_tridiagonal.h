@@ -160,38 +160,42 @@ template <int B> void forward_block_tridiagonal(int n, const TridiagonalFactor<B
   }
 }
 
-// four forward sweeps at once, x[c] <- L^-1 x[c], each x[c] zero before
-// block j0 (so is its result): the same operations on each as
-// forward_block_tridiagonal's, with the four interleaved, whose independent
-// chains hide the latency of the pivots' substitutions (one sweep alone
-// waits on each row's sum)
-template <int B> void forward_block_tridiagonal4(int n, const TridiagonalFactor<B> *f, double *const *x, int j0)
+// four forward sweeps at once, x[c] <- L_c^-1 x[c] with the factor f[c],
+// each x[c] zero before block j0 (so is its result): the operations of
+// forward_block_tridiagonal on each, with the four interleaved, whose
+// independent chains hide the latency of the pivots' substitutions (one
+// sweep alone waits on each row's sum)
+template <int B>
+void forward_block_tridiagonal4(int n, const TridiagonalFactor<B> *const *f, double *const *x, int j0)
 {
   constexpr int W = 4;
-  double *v[W] = {x[0], x[1], x[2], x[3]};
   double t[B][W];
   for (int j = j0; j < n; j++) {
-    const PivotFactor<B> &P = f[j].pivot;
-    if (j > j0) {    // x_j -= Z_j^T D_(j-1)^-1 x_(j-1)
-      const auto &Z = f[j].Z;
+    if (j > j0)    // x_j -= Z_j^T D_(j-1)^-1 x_(j-1)
       for (int i = 0; i < B; i++) {
         double s[W];
-        for (int c = 0; c < W; c++) s[c] = v[c][B * j + i];
+        for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
         for (int k = 0; k < B; k++)
-          for (int c = 0; c < W; c++) s[c] -= Z(k, i) * t[k][c];
-        for (int c = 0; c < W; c++) v[c][B * j + i] = s[c];
+          for (int c = 0; c < W; c++) s[c] -= f[c][j].Z(k, i) * t[k][c];
+        for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
       }
-    }
     for (int i = 1; i < B; i++) {    // L_j^-1
       double s[W];
-      for (int c = 0; c < W; c++) s[c] = v[c][B * j + i];
+      for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
       for (int k = 0; k < i; k++)
-        for (int c = 0; c < W; c++) s[c] -= P.L[i][k] * v[c][B * j + k];
-      for (int c = 0; c < W; c++) v[c][B * j + i] = s[c];
+        for (int c = 0; c < W; c++) s[c] -= f[c][j].pivot.L[i][k] * x[c][B * j + k];
+      for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
     }
     for (int i = 0; i < B; i++)    // D_j^-1 x_j for the next block
-      for (int c = 0; c < W; c++) t[i][c] = v[c][B * j + i] * P.inv[i];
+      for (int c = 0; c < W; c++) t[i][c] = x[c][B * j + i] * f[c][j].pivot.inv[i];
   }
+}
+
+// the same for four vectors of one system (the couplings of one fiber)
+template <int B> void forward_block_tridiagonal4(int n, const TridiagonalFactor<B> *f, double *const *x, int j0)
+{
+  const TridiagonalFactor<B> *const fs[4] = {f, f, f, f};
+  forward_block_tridiagonal4<B>(n, fs, x, j0);
 }
 
 // four systems of n blocks solved at once, x[c] = W_c^-1 x[c] with the
@@ -200,27 +204,7 @@ template <int B> void forward_block_tridiagonal4(int n, const TridiagonalFactor<
 template <int B> void solve_block_tridiagonal4(int n, const TridiagonalFactor<B> *const *f, double *const *x)
 {
   constexpr int W = 4;
-  double t[B][W];
-  for (int j = 0; j < n; j++) {    // forward: w_j = L_j^-1 (b_j - Z_j^T D_(j-1)^-1 w_(j-1))
-    if (j > 0) {
-      for (int i = 0; i < B; i++)
-        for (int c = 0; c < W; c++) t[i][c] = x[c][B * (j - 1) + i] * f[c][j - 1].pivot.inv[i];
-      for (int i = 0; i < B; i++) {
-        double s[W];
-        for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
-        for (int k = 0; k < B; k++)
-          for (int c = 0; c < W; c++) s[c] -= f[c][j].Z(k, i) * t[k][c];
-        for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
-      }
-    }
-    for (int i = 1; i < B; i++) {
-      double s[W];
-      for (int c = 0; c < W; c++) s[c] = x[c][B * j + i];
-      for (int k = 0; k < i; k++)
-        for (int c = 0; c < W; c++) s[c] -= f[c][j].pivot.L[i][k] * x[c][B * j + k];
-      for (int c = 0; c < W; c++) x[c][B * j + i] = s[c];
-    }
-  }
+  forward_block_tridiagonal4<B>(n, f, x, 0);    // w_j = L_j^-1 (b_j - Z_j^T D_(j-1)^-1 w_(j-1))
   for (int j = n - 1; j >= 0; j--) {    // backward: x_j = L_j^-T D_j^-1 (w_j - Z_(j+1) x_(j+1))
     if (j + 1 < n)
       for (int i = 0; i < B; i++) {

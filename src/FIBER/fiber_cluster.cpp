@@ -404,6 +404,13 @@ void ClusterSolver::chain_rows(int K, const std::vector<Vec6> &W, double *out) c
   }
 }
 
+void ClusterSolver::joint_rhs(int K, const std::vector<Vec6> &W, double *out) const
+{
+  chain_rows(K, W, out);
+  const int off = chains[K]->off;
+  for (int i = 0; i < chains[K]->n; i++) out[i] = rhsJ[off + i] - out[i];
+}
+
 void ClusterSolver::add_chain_forces(int K, const double *lambda, std::vector<Vec6> &G) const
 {
   const Chain &c = *chains[K];
@@ -1060,7 +1067,6 @@ void ClusterSolver::schur_times_through_bodies(const double *x, double *out) con
 {
   const auto &SW = *schur;
   const int nr = static_cast<int>(rows.size()), nb = static_cast<int>(body.size());
-  const std::vector<ClusterContact> &contacts = *contacts_now;
   free_g.assign(nb, Vec6::Zero());
   for (int r = 0; r < nr; r++)
     if (SW.active[SW.rank[r]]) add_row_force(r, x[SW.rank[r]], free_g);
@@ -1097,11 +1103,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
     gen.assign(nb, Vec6::Zero());
     solve_chains(
         zJ.data(), [](int) { return true; },
-        [&](int K, double *z) {
-          chain_rows(K, Vk, z);
-          const int off = chains[K]->off;
-          for (int i = 0; i < chains[K]->n; i++) z[i] = rhsJ[off + i] - z[i];
-        },
+        [&](int K, double *z) { joint_rhs(K, Vk, z); },
         [&](int K, const double *z) { add_chain_forces(K, z, gen); });
     mobility_times(gen, V);
     for (int s = 0; s < nb; s++) V[s] += Vk[s];
@@ -1164,7 +1166,7 @@ bool ClusterSolver::active_set_pass(const std::vector<ClusterContact> &contacts,
    ends the solve needs them (the Coulomb and release tests read the
    contact forces alone), so a pass that changes the active set skips them */
 
-void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contacts)
+void ClusterSolver::constraint_forces()
 {
   const int nb = static_cast<int>(body.size()), nr = static_cast<int>(rows.size());
   gen.assign(nb, Vec6::Zero());
@@ -1181,11 +1183,7 @@ void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contact
   }
   solve_chains(
       lamJ.data(), [this](int K) { return chain_has_rows[K] != 0; },
-      [&](int K, double *l) {
-        chain_rows(K, V, l);
-        const int off = chains[K]->off;
-        for (int i = 0; i < chains[K]->n; i++) l[i] = rhsJ[off + i] - l[i];
-      },
+      [&](int K, double *l) { joint_rhs(K, V, l); },
       [&](int K, const double *l) { add_chain_forces(K, l, gen); });
   // generalised constraint forces and the velocities
   for (int s = 0; s < nb; s++) g[s] += gen[s];
@@ -1196,7 +1194,7 @@ void ClusterSolver::constraint_forces(const std::vector<ClusterContact> &contact
 /* largest violation of the solved rows (joints, hinges, active contact
    rows) by the final velocities: a diagnostic, once per solve */
 
-double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
+double ClusterSolver::residual()
 {
   double res = 0.0;
   for (int K = 0; K < nchains; K++) {
@@ -1223,7 +1221,7 @@ double ClusterSolver::residual(const std::vector<ClusterContact> &contacts)
 
 void ClusterSolver::finish(const std::vector<ClusterContact> &contacts, ClusterResult &out)
 {
-  if (out.ok) out.residual = residual(contacts);
+  if (out.ok) out.residual = residual();
   out.schur_builds = schur_built ? 1 : 0;
   out.factorisations = factorisations;
   out.cg_iterations = cg_iterations;
@@ -1302,7 +1300,7 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
     out.iterations = pass + 1;
     bool changed = false;
     if (!active_set_pass(contacts, out, changed)) break;
-    if (!changed || pass == 2 * nc) constraint_forces(contacts);
+    if (!changed || pass == 2 * nc) constraint_forces();
     if (!changed) break;
   }
   finish(contacts, out);

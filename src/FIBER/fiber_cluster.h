@@ -201,14 +201,15 @@ class ClusterSolver {
   int kept_factor_limit() const;    // iterations a kept factor may take (-1: do not try)
   void schur_times_through_bodies(const double *x, double *out) const;    // S x by positions (sparse path)
   bool active_set_pass(const std::vector<ClusterContact> &contacts, ClusterResult &out, bool &changed);
-  void constraint_forces(const std::vector<ClusterContact> &contacts);
-  double residual(const std::vector<ClusterContact> &contacts);
+  void constraint_forces();
+  double residual();
   void finish(const std::vector<ClusterContact> &contacts, ClusterResult &out);
 
   // helpers
   const Vec6 &row_velocity(int r, bool side_b) const { return row_u[2 * r + (side_b ? 1 : 0)]; }    // u = M G^T of a side
   double row_times(int r, const std::vector<Vec6> &V) const;
   void chain_rows(int K, const std::vector<Vec6> &V, double *out) const;    // J_K V
+  void joint_rhs(int K, const std::vector<Vec6> &V, double *out) const;    // rhs_K - J_K V
   void add_chain_forces(int K, const double *lambda, std::vector<Vec6> &gen) const;    // += J_K^T lambda
   void add_row_force(int r, double l, std::vector<Vec6> &gen) const;
   void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;

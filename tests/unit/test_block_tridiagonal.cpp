@@ -58,15 +58,29 @@ struct RandomChain {
       for (int k = 0; k < nj; k++) W.block<3, 3>(6 * k + 3, 6 * k + 3) += C[k];
     return W;
   }
+  // the joint system by blocks, assembled from the axis products
+  template <int B> BlockTridiagonal<B> joint_system() const
+  {
+    const int n = static_cast<int>(p.size());
+    BlockTridiagonal<B> W;
+    W.resize(n - 1);
+    assemble_chain_matrix<B>(n, pieces.data(), C.data(), W.diag.data(), W.lower.data());
+    return W;
+  }
+  // its block LDL^T factor; false if not positive definite
+  template <int B> bool factor(std::vector<TridiagonalFactor<B>> &f) const
+  {
+    const BlockTridiagonal<B> W = joint_system<B>();
+    f.resize(W.size());
+    return factor_block_tridiagonal<B>(W.size(), W.diag.data(), W.lower.data(), f.data());
+  }
 };
 
 template <int B> void check_assembly_and_solve(int n, std::mt19937 &rng)
 {
   const RandomChain c(n, rng);
   const int nj = n - 1;
-  BlockTridiagonal<B> W;
-  W.resize(nj);
-  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
+  const BlockTridiagonal<B> W = c.joint_system<B>();
   const Eigen::MatrixXd D = c.dense(B);
   for (int j = 0; j < nj; j++)
     for (int k = 0; k < nj; k++) {
@@ -111,11 +125,8 @@ template <int B> void check_weighted_dots(int n, int j0, std::mt19937 &rng)
   // u^T W^-1 v_k from the forward sweeps of u (zero before block j0) and v_k
   const RandomChain c(n, rng);
   const int nj = n - 1;
-  BlockTridiagonal<B> W;
-  W.resize(nj);
-  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
-  std::vector<TridiagonalFactor<B>> f(nj);
-  ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f.data()));
+  std::vector<TridiagonalFactor<B>> f;
+  ASSERT_TRUE(c.factor<B>(f));
   const Eigen::MatrixXd D = c.dense(B);
   std::normal_distribution<double> g(0.0, 1.0);
   const int m = 7;    // one group of four and a remainder of three
@@ -154,11 +165,8 @@ template <int B> void check_four_sweeps(int n, std::mt19937 &rng)
   // and exactly zero where it started zero
   const RandomChain c(n, rng);
   const int nj = n - 1;
-  BlockTridiagonal<B> W;
-  W.resize(nj);
-  assemble_chain_matrix<B>(n, c.pieces.data(), c.C.data(), W.diag.data(), W.lower.data());
-  std::vector<TridiagonalFactor<B>> f(nj);
-  ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f.data()));
+  std::vector<TridiagonalFactor<B>> f;
+  ASSERT_TRUE(c.factor<B>(f));
   std::normal_distribution<double> g(0.0, 1.0);
   const int j0 = nj / 3, starts[4] = {j0, j0, std::min(j0 + 1, nj - 1), nj - 1};
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(B * nj, 4);
@@ -191,17 +199,14 @@ template <int B> void check_four_solves(int n, std::mt19937 &rng)
   // four chains of one length solved at once: each system W_c x = b_c to
   // round-off, as one solve of its own gives it
   const int nj = n - 1;
-  std::vector<std::vector<TridiagonalFactor<B>>> f(4, std::vector<TridiagonalFactor<B>>(nj));
+  std::vector<std::vector<TridiagonalFactor<B>>> f(4);
   std::normal_distribution<double> g(0.0, 1.0);
   Eigen::MatrixXd X(B * nj, 4), b(B * nj, 4), dense_x(B * nj, 4);
   const TridiagonalFactor<B> *fs[4];
   double *xs[4];
   for (int c = 0; c < 4; c++) {
     const RandomChain chain(n, rng);
-    BlockTridiagonal<B> W;
-    W.resize(nj);
-    assemble_chain_matrix<B>(n, chain.pieces.data(), chain.C.data(), W.diag.data(), W.lower.data());
-    ASSERT_TRUE(factor_block_tridiagonal<B>(nj, W.diag.data(), W.lower.data(), f[c].data()));
+    ASSERT_TRUE(chain.factor<B>(f[c]));
     for (int i = 0; i < B * nj; i++) b(i, c) = g(rng);
     dense_x.col(c) = chain.dense(B).ldlt().solve(b.col(c));
     fs[c] = f[c].data();
