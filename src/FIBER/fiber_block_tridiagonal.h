@@ -96,28 +96,50 @@ template <int B> struct TridiagonalFactor {
   Eigen::Matrix<double, B, B, Eigen::RowMajor> Z;
 };
 
+// block j >= 1 of the factor of W, from block j - 1: the coupling Z_j and
+// the pivot's LDL^T; false if that pivot is not positive definite
+template <int B>
+inline bool factor_block_tridiagonal_step(int j, const Block<B> *diag, const Block<B> *lower, TridiagonalFactor<B> *f)
+{
+  Block<B> D;
+  Eigen::Matrix<double, B, B, Eigen::RowMajor> ZD;
+  auto &Z = f[j].Z;
+  const PivotFactor<B> &P = f[j - 1].pivot;
+  // row i of Z: (column i of W_(j,j-1))^T - sum_k<i L_ik Z_k
+  for (int i = 0; i < B; i++) {
+    Eigen::Matrix<double, 1, B> r = lower[j].col(i).transpose();
+    for (int k = 0; k < i; k++) r -= P.L[i][k] * Z.row(k);
+    Z.row(i) = r;
+    ZD.row(i) = r * P.inv[i];
+  }
+  D = diag[j];
+  D.noalias() -= Z.transpose() * ZD;
+  return f[j].pivot.compute(D);
+}
+
 // Factorises W (n blocks) into f[0..n-1]; false if W is not positive definite
 template <int B>
 bool factor_block_tridiagonal(int n, const Block<B> *diag, const Block<B> *lower, TridiagonalFactor<B> *f)
 {
   if (!f[0].pivot.compute(diag[0])) return false;
-  Block<B> D;
-  Eigen::Matrix<double, B, B, Eigen::RowMajor> ZD;
-  for (int j = 1; j < n; j++) {
-    auto &Z = f[j].Z;
-    const PivotFactor<B> &P = f[j - 1].pivot;
-    // row i of Z: (column i of W_(j,j-1))^T - sum_k<i L_ik Z_k
-    for (int i = 0; i < B; i++) {
-      Eigen::Matrix<double, 1, B> r = lower[j].col(i).transpose();
-      for (int k = 0; k < i; k++) r -= P.L[i][k] * Z.row(k);
-      Z.row(i) = r;
-      ZD.row(i) = r * P.inv[i];
-    }
-    D = diag[j];
-    D.noalias() -= Z.transpose() * ZD;
-    if (!f[j].pivot.compute(D)) return false;
-  }
+  for (int j = 1; j < n; j++)
+    if (!factor_block_tridiagonal_step<B>(j, diag, lower, f)) return false;
   return true;
+}
+
+// four systems of n blocks factorised at once (four fibers of one length),
+// block by block: the operations of factor_block_tridiagonal on each, so
+// that one's pivot (a chain of divisions and dependent sums) overlaps with
+// the next one's coupling products; false if any is not positive definite
+template <int B>
+bool factor_block_tridiagonal4(int n, const Block<B> *const *diag, const Block<B> *const *lower,
+                               TridiagonalFactor<B> *const *f)
+{
+  bool ok = true;
+  for (int c = 0; c < 4; c++) ok = f[c][0].pivot.compute(diag[c][0]) && ok;
+  for (int j = 1; j < n && ok; j++)
+    for (int c = 0; c < 4; c++) ok = factor_block_tridiagonal_step<B>(j, diag[c], lower[c], f[c]) && ok;
+  return ok;
 }
 
 // x = W^-1 b in place of b (n B-blocks stored contiguously from x), with the

@@ -15,7 +15,7 @@
 
 namespace FiberNumerics {
 
-void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
+double set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
                const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt)
 {
   // MODEL.md 4.3: Y = R_b diag(kb, kb, kt) psi; rigid (infinite) constants put
@@ -32,6 +32,7 @@ void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quate
     J.C = (ct - cb) * p * p.transpose();
     J.C.diagonal().array() += cb;
   }
+  return psi.norm();
 }
 
 namespace {
@@ -271,16 +272,38 @@ struct ClusterSolver::Chain {
   std::vector<Block<6>> d6, l6;
   std::vector<TridiagonalFactor<3>> f3;
   std::vector<TridiagonalFactor<6>> f6;
-  template <int BB> bool factor(std::vector<Block<BB>> &d, std::vector<Block<BB>> &l, std::vector<TridiagonalFactor<BB>> &f)
+  template <int BB> void assemble(std::vector<Block<BB>> &d, std::vector<Block<BB>> &l, std::vector<TridiagonalFactor<BB>> &f)
   {
     const int nj = nbody - 1;
     d.resize(nj);
     l.resize(nj);
     if (static_cast<int>(f.size()) < nj) f.resize(nj);
     assemble_chain_matrix<BB>(nbody, pieces.data(), C.data(), d.data(), l.data());
-    return factor_block_tridiagonal<BB>(nj, d.data(), l.data(), f.data());
   }
-  bool factor() { return B == 6 ? factor<6>(d6, l6, f6) : factor<3>(d3, l3, f3); }
+  void assemble()    // W_K, ready for factor
+  {
+    if (B == 6) assemble<6>(d6, l6, f6);
+    else assemble<3>(d3, l3, f3);
+  }
+  bool factor()
+  {
+    if (B == 6) return factor_block_tridiagonal<6>(nbody - 1, d6.data(), l6.data(), f6.data());
+    return factor_block_tridiagonal<3>(nbody - 1, d3.data(), l3.data(), f3.data());
+  }
+  static bool factor4(Chain *const *c)    // four assembled chains of one length and block size
+  {
+    const int nj = c[0]->nbody - 1;
+    if (c[0]->B == 6) {
+      const Block<6> *d[4] = {c[0]->d6.data(), c[1]->d6.data(), c[2]->d6.data(), c[3]->d6.data()};
+      const Block<6> *l[4] = {c[0]->l6.data(), c[1]->l6.data(), c[2]->l6.data(), c[3]->l6.data()};
+      TridiagonalFactor<6> *f[4] = {c[0]->f6.data(), c[1]->f6.data(), c[2]->f6.data(), c[3]->f6.data()};
+      return factor_block_tridiagonal4<6>(nj, d, l, f);
+    }
+    const Block<3> *d[4] = {c[0]->d3.data(), c[1]->d3.data(), c[2]->d3.data(), c[3]->d3.data()};
+    const Block<3> *l[4] = {c[0]->l3.data(), c[1]->l3.data(), c[2]->l3.data(), c[3]->l3.data()};
+    TridiagonalFactor<3> *f[4] = {c[0]->f3.data(), c[1]->f3.data(), c[2]->f3.data(), c[3]->f3.data()};
+    return factor_block_tridiagonal4<3>(nj, d, l, f);
+  }
   void solve(double *x) const
   {
     if (B == 6) solve_block_tridiagonal<6>(nbody - 1, f6.data(), x);
@@ -541,8 +564,20 @@ bool ClusterSolver::factor_chains(const std::vector<ClusterBody> &bodies, const 
       body_chain[s + i] = nchains;
       if (i + 1 < K.nbody) K.C[i] = joints[K.joint[i]].C;
     }
-    if (!K.factor()) return false;
+    K.assemble();
     nchains++;
+  }
+  // the factors, four chains of one length and block size at once
+  for (int K = 0; K < nchains;) {
+    int e = K + 1;
+    while (e < nchains && e - K < 4 && chains[e]->B == chains[K]->B && chains[e]->nbody == chains[K]->nbody) e++;
+    if (e - K == 4) {
+      if (!Chain::factor4(&chains[K])) return false;
+    } else {
+      for (int k = K; k < e; k++)
+        if (!chains[k]->factor()) return false;
+    }
+    K = e;
   }
   rhsJ.assign(rows_total, 0.0);
   zJ.resize(rows_total);

@@ -44,8 +44,9 @@ struct ClusterJoint {             // + end of body a meets - end of body b = a +
 };
 
 // hinge of joint J from the orientations of its bodies, the rest rotation
-// and the stiffnesses (infinite: rigid, implicit only), as ChainSolver does
-void set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
+// and the stiffnesses (infinite: rigid, implicit only), as ChainSolver does;
+// returns |psi|, the hinge's deviation from its rest shape (MODEL.md 4.3)
+double set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
                const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt);
 
 struct ClusterContact {

@@ -220,11 +220,11 @@ bool VelocitySolve::solve_cluster(const AmbientFlow &flow, int k0, int k1, int q
       J.b = base + s;
       const ChainJoint &K = joints[first + s - 1];
       const ChainLink &A = bodies[first + s - 1];
-      set_hinge(J, A.q, L.q, K.rest, K.kb, K.kt, implicit, dt);
+      const double psi = set_hinge(J, A.q, L.q, K.rest, K.kb, K.kt, implicit, dt);
       cjoints.push_back(J);
       const Eigen::Vector3d gap = (A.x + A.l * A.p) - (L.x - L.l * L.p);
       st.joint_gap = std::max(st.joint_gap, gap.norm());
-      st.hinge_psi = std::max(st.hinge_psi, hinge_deviation(A.q.conjugate() * L.q, K.rest).norm());
+      st.hinge_psi = std::max(st.hinge_psi, psi);
       st.joints++;
     }
   }

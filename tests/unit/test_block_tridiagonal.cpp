@@ -231,6 +231,59 @@ TEST(BlockTridiagonal, FourSolvesAtOnceAreFourSolves)
   }
 }
 
+template <int B> void check_four_factors(int n, std::mt19937 &rng)
+{
+  // four chains of one length factorised at once: each factor is the one
+  // factor_block_tridiagonal gives (the same operations in the same order:
+  // exactly), and solves its system as a dense solve does
+  const int nj = n - 1;
+  std::vector<BlockTridiagonal<B>> W(4);
+  std::vector<std::vector<TridiagonalFactor<B>>> four(4), one(4);
+  std::vector<Eigen::MatrixXd> dense(4);
+  const Block<B> *d[4], *l[4];
+  TridiagonalFactor<B> *f[4];
+  for (int c = 0; c < 4; c++) {
+    const RandomChain chain(n, rng);
+    W[c] = chain.joint_system<B>();
+    dense[c] = chain.dense(B);
+    ASSERT_TRUE(chain.factor<B>(one[c]));
+    four[c].resize(nj);
+    d[c] = W[c].diag.data();
+    l[c] = W[c].lower.data();
+    f[c] = four[c].data();
+  }
+  ASSERT_TRUE(factor_block_tridiagonal4<B>(nj, d, l, f));
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int c = 0; c < 4; c++) {
+    for (int j = 0; j < nj; j++) {
+      for (int i = 0; i < B; i++) {
+        EXPECT_EQ(four[c][j].pivot.inv[i], one[c][j].pivot.inv[i]) << n << " " << c << " " << j;
+        for (int k = 0; k < i; k++) EXPECT_EQ(four[c][j].pivot.L[i][k], one[c][j].pivot.L[i][k]) << n << " " << c;
+      }
+      if (j > 0) EXPECT_EQ((four[c][j].Z - one[c][j].Z).cwiseAbs().maxCoeff(), 0.0) << n << " " << c << " " << j;
+    }
+    Eigen::VectorXd b(B * nj);
+    for (int i = 0; i < b.size(); i++) b[i] = g(rng);
+    Eigen::VectorXd x = b;
+    solve_block_tridiagonal<B>(nj, four[c].data(), x.data());
+    const Eigen::VectorXd expect = dense[c].ldlt().solve(b);
+    EXPECT_LT((x - expect).norm(), 1e-9 * expect.norm()) << n << " " << c;
+  }
+  // one of the four not positive definite: the batch says so
+  W[2].diag[nj - 1] = -W[2].diag[nj - 1];
+  d[2] = W[2].diag.data();
+  EXPECT_FALSE(factor_block_tridiagonal4<B>(nj, d, l, f)) << n;
+}
+
+TEST(BlockTridiagonal, FourFactorsAtOnceAreFourFactors)
+{
+  std::mt19937 rng(8);
+  for (int n : {2, 3, 5, 20}) {
+    check_four_factors<3>(n, rng);
+    check_four_factors<6>(n, rng);
+  }
+}
+
 TEST(BlockTridiagonal, ReportsIndefinitePivot)
 {
   BlockTridiagonal<3> W;
