@@ -85,6 +85,11 @@ struct ClusterSolver::SchurWork {
   // the final solutions of the two calls before the last one's, and the
   // order (set_order) that each of the three is in
   std::vector<double> x_prev1, x_prev2;
+  // by position: the normal force of the contact records that the
+  // multiplier of each implicit normal row (the change of that force over
+  // the step) is relative to, in this call and in those of the three
+  // solutions (0 on friction rows)
+  std::vector<double> base_now, base_last, base_prev1, base_prev2;
   unsigned long long x_last_call = 0;
   int order_stamp = 0, x_stamp[3] = {-1, -1, -1};
   template <class V> void keep_solution(const V &x, unsigned long long call)
@@ -92,17 +97,23 @@ struct ClusterSolver::SchurWork {
     if (call != x_last_call) {
       x_prev2.swap(x_prev1);
       x_prev1.swap(x_last);
+      base_prev2.swap(base_prev1);
+      base_prev1.swap(base_last);
       x_stamp[2] = x_stamp[1];
       x_stamp[1] = x_stamp[0];
       x_last_call = call;
     }
     x_last.assign(x.begin(), x.end());
+    base_last = base_now;
     x_stamp[0] = order_stamp;
   }
-  // the start of a call's first iterations, lam_k ~ lam_k-1 + (lam_k-2 -
-  // lam_k-3): exact where the solutions move linearly from call to call,
-  // and where they alternate as heun's two solves do (the second one a full
-  // step ahead of the first, the next step's first O(dt^2) beside it)
+  // the start of a call's first iterations, T_k ~ T_k-1 + (T_k-2 - T_k-3)
+  // for T = lam + base (an implicit normal row's force at the end of the
+  // step, which moves smoothly where the records' force it is relative to
+  // jumps from one force evaluation to the next): exact where the
+  // solutions move linearly from call to call, and where they alternate as
+  // heun's two solves do (the second one a full step ahead of the first,
+  // the next step's first O(dt^2) beside it)
   bool extrapolates(int n, unsigned long long call) const
   {
     return call != x_last_call && static_cast<int>(x_prev2.size()) == n && static_cast<int>(x_prev1.size()) == n &&
@@ -115,6 +126,9 @@ struct ClusterSolver::SchurWork {
     x_last.clear();
     x_prev1.clear();
     x_prev2.clear();
+    base_last.clear();
+    base_prev1.clear();
+    base_prev2.clear();
     x_stamp[0] = x_stamp[1] = x_stamp[2] = -1;
   }
   std::vector<char> friction_row, friction_diag;    // by row, by position: a friction row (regularised)
@@ -1073,12 +1087,16 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   // rows released since at 0; it saves about one iteration in three on a
   // settled floc (bench/README.md, part 1d). A call's first pass starts
   // from the last three calls' solutions extrapolated where they are in
-  // this order: a quarter of the iterations fewer again on that floc
+  // this order: a quarter of the iterations fewer again on that floc. Both
+  // carry an implicit normal row's end-of-step force over, not its change
+  // relative to the last records' force (SchurWork::extrapolates)
   const bool start = static_cast<int>(SW.x_last.size()) == n;
+  const std::vector<double> &b0 = SW.base_now, &b1 = SW.base_last, &b2 = SW.base_prev1, &b3 = SW.base_prev2;
   if (start && extrapolate_start && SW.extrapolates(n, calls))
-    for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? SW.x_last[k] + (SW.x_prev1[k] - SW.x_prev2[k]) : 0.0;
+    for (int k = 0; k < n; k++)
+      lambda_active[k] = SW.active[k] ? (SW.x_last[k] + b1[k]) + ((SW.x_prev1[k] + b2[k]) - (SW.x_prev2[k] + b3[k])) - b0[k] : 0.0;
   else if (start)
-    for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? SW.x_last[k] : 0.0;
+    for (int k = 0; k < n; k++) lambda_active[k] = SW.active[k] ? (SW.x_last[k] + b1[k]) - b0[k] : 0.0;
   const int it = conjugate_gradients(n, times, precondition, b_active.data(), lambda_active.data(), reuse_tolerance,
                                      limit, SW.cg, start);
   if (it < 0) {
@@ -1326,6 +1344,12 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   // same pattern: then the first pass that factorises builds it
   schur_built = false;
   const bool same_pattern = static_cast<int>(rows.size()) > schur_dense_max && order_schur(contacts);
+  if (static_cast<int>(rows.size()) > schur_dense_max) {    // the records' normal forces, by position
+    std::vector<double> &base = schur->base_now;
+    base.assign(rows.size(), 0.0);
+    for (int r = 0; r < static_cast<int>(rows.size()) && carry_normal_force; r++)
+      if (rows[r].normal) base[schur->rank[r]] = contacts[rows[r].contact].fn;
+  }
   if (!same_pattern || kept_factor_limit() < 0 || schur->skip > 0) {
     set_couplings(contacts);
     build_schur(contacts);

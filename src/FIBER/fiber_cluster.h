@@ -166,6 +166,10 @@ class ClusterSolver {
   // the iterations of a call start from the last three calls' solutions
   // extrapolated (SchurWork::extrapolates), else from the last one
   bool extrapolate_start = true;
+  // ... with an implicit normal row's end-of-step force carried over from
+  // solve to solve (its multiplier is relative to the force of the records,
+  // which a new force evaluation changes), else its multiplier
+  bool carry_normal_force = true;
   static constexpr int MIN_ITERATIONS = 4;   // iterate on a kept factor only if a factorisation costs this many
 
   ClusterSolver();

@@ -649,6 +649,55 @@ TEST(Cluster, KeptFactorStartsFromTheLastSolutionsExtrapolated)
   EXPECT_EQ(fewer, 4) << "fewer iterations in every extrapolated solve";
 }
 
+TEST(Cluster, KeptFactorCarriesTheNormalForceOverToNewRecords)
+{
+  // the raft a little later, after a new force evaluation that found other
+  // normal forces F_N' = F_N + d (records and the segments' pair forces):
+  // the iterations on the kept factor start from the end-of-step forces
+  // F_N + dF carried over (multipliers dF - d). One row alone (mobility m
+  // along n, compliance c) has dF' = dF - d m / (m + c): the carried start
+  // is off by d c / (m + c), the last multipliers by d m / (m + c), so the
+  // carried one is the better for stiff rows (c < m; the extrapolated
+  // starts of a Fig. 6 helix floc 10-25 times closer, bench/README.md)
+  // and no worse on this raft (a wrong sign of the carried
+  // forces takes one iteration more); the forces are those of a new
+  // factorisation to the tolerance times the condition of S
+  const AmbientFlow flow = shear_flow();
+  ClusterSolver carrying, from_multipliers;
+  iterate_on_kept_factors(carrying);
+  iterate_on_kept_factors(from_multipliers);
+  from_multipliers.carry_normal_force = false;
+  const ChainRaft raft;
+  ClusterResult first, first_m;
+  carrying.solve(flow, raft.bodies, raft.joints, raft.contacts, first, nullptr, 7);
+  from_multipliers.solve(flow, raft.bodies, raft.joints, raft.contacts, first_m, nullptr, 7);
+  ASSERT_TRUE(first.ok && first_m.ok);
+  EXPECT_GT(first.factorisations, 0);
+  ChainRaft next(0.002);    // the kept factor is of a nearby S
+  for (size_t c = 0; c < next.contacts.size(); c++) {
+    ClusterContact &C = next.contacts[c];
+    const double d = 0.1 * C.fn * static_cast<double>(1 + c % 3);
+    const Eigen::Vector3d f = d * C.n;    // on b, -f on a
+    C.fn += d;
+    next.bodies[C.a].F -= f;
+    next.bodies[C.a].T -= C.ra.cross(f);
+    next.bodies[C.b].F += f;
+    next.bodies[C.b].T += C.rb.cross(f);
+  }
+  ClusterResult rc, rm, rf;
+  solve_beside_a_fresh_solver(carrying, next, 7, rc, rf);
+  from_multipliers.solve(flow, next.bodies, next.joints, next.contacts, rm, nullptr, 7);
+  ASSERT_TRUE(rc.ok && rm.ok && rf.ok);
+  EXPECT_EQ(rc.factorisations, 0);
+  EXPECT_EQ(rm.factorisations, 0);
+  EXPECT_LE(rc.cg_iterations, rm.cg_iterations);
+  for (size_t s = 0; s < next.bodies.size(); s++) {
+    EXPECT_LT((rc.Fc[s] - rf.Fc[s]).norm(), 1e-9 * (1 + rf.Fc[s].norm())) << s;
+    EXPECT_LT((rc.Tc[s] - rf.Tc[s]).norm(), 1e-9 * (1 + rf.Tc[s].norm())) << s;
+  }
+  EXPECT_LT(rc.residual, 1e-9);
+}
+
 TEST(Cluster, KeptFactorThatFailsBuildsSAndFactorises)
 {
   // iterations that cannot reach their tolerance (1e-30) in the limit: the
