@@ -73,7 +73,10 @@ struct ClusterSolver::SchurWork {
   SparseCholesky chol;
   long long key = 0;                  // the cluster (0: none, the factor is not reused)
   unsigned long long used = 0;        // the call that last used it
-  int cg_last = 0;                    // iterations of the last solve on the kept factor
+  // iterations of the last two calls (solves) on the kept factor, 0 for a
+  // direct solve, and the call of the last
+  int cg_last = 0, cg_before = 0;
+  unsigned long long cg_call = 0;
   std::vector<char> factor_active;    // by position: the rows active in the kept factor
   unsigned long long factor_call = 0; // the call whose S the kept factor is of (its later passes may update it)
   bool factor_regularised = false;    // its friction rows carry the regularisation
@@ -122,7 +125,7 @@ struct ClusterSolver::SchurWork {
   void forget_factor()
   {
     chol.forget();
-    cg_last = failures = skip = 0;
+    cg_last = cg_before = failures = skip = 0;
     x_last.clear();
     x_prev1.clear();
     x_prev2.clear();
@@ -989,7 +992,7 @@ bool ClusterSolver::solve_active(int na)
     SW.factor_call = calls;
     SW.factor_regularised = !independent;
   }
-  SW.cg_last = 0;
+  SW.cg_last = SW.cg_before = 0;
   SW.factor_active = SW.active;
   x = b;
   SW.chol.solve(x.data());
@@ -1028,8 +1031,8 @@ bool ClusterSolver::released_on_factor() const
    itself (no regularisation), preconditioned by that factor restricted to
    them; its iterations limited to what a factorisation and building S
    cost, and not
-   tried when the last solve on this factor took more than half of that
-   (the factor has aged: factorise again), when more rows changed activity
+   tried when the last two solves on this factor both took more than half
+   of that (the factor has aged: factorise again), when more rows changed activity
    since the factor than half of that, or for a while after failed tries;
    false: factorise */
 
@@ -1050,7 +1053,12 @@ int ClusterSolver::kept_factor_limit() const
   const double rows_per_chain = nchains > 0 ? static_cast<double>(zJ.size()) / nchains : 0.0;
   const double build = 2.0 * rows_per_chain * static_cast<double>(SW.kept_ij.size());
   const int limit = static_cast<int>((factorisation + build) / iteration);
-  return 2 * SW.cg_last > limit ? -1 : limit;
+  // the factor has aged when the last two solves on it both took more than
+  // half the limit: one slow solve alone is not age (in a floc with a
+  // contact whose point jumps between the ends of a near-parallel overlap
+  // from one force evaluation to the next, every solve after a force
+  // evaluation is slow, and the next one, on the same records, fast)
+  return 2 * std::min(SW.cg_last, SW.cg_before) > limit ? -1 : limit;
 }
 
 bool ClusterSolver::solve_on_kept_factor(int n)
@@ -1105,6 +1113,10 @@ bool ClusterSolver::solve_on_kept_factor(int n)
   }
   SW.failures = 0;
   cg_iterations += it;
+  if (SW.cg_call != calls) {    // a later pass of the same call replaces its count
+    SW.cg_before = SW.cg_last;
+    SW.cg_call = calls;
+  }
   SW.cg_last = it;
   SW.keep_solution(lambda_active, calls);
   return true;

@@ -698,6 +698,52 @@ TEST(Cluster, KeptFactorCarriesTheNormalForceOverToNewRecords)
   EXPECT_LT(rc.residual, 1e-9);
 }
 
+TEST(Cluster, KeptFactorAgesOnlyWithTwoSlowSolvesInARow)
+{
+  // after a factorisation of the raft, solves of far configurations (slow:
+  // ~40 iterations) and of the factor's own (fast: one) alternate. With the
+  // iteration limit just above the slow solves' (so that one slow solve
+  // takes more than half of it), one slow solve alone is not age: none of
+  // the alternating solves factorises again; two slow solves in a row are,
+  // and the next solve factorises. The limit is set through
+  // reuse_break_even: the largest at which a slow solve right after the
+  // factorisation (whatever the ageing rule) still iterates within it
+  const AmbientFlow flow = shear_flow();
+  const ChainRaft near(0.0), far(0.05), other_far(-0.05);
+  auto run = [&](double break_even, const std::vector<const ChainRaft *> &seq, std::vector<ClusterResult> &out) {
+    ClusterSolver solver;
+    iterate_on_kept_factors(solver);
+    solver.reuse_break_even = break_even;
+    out.assign(seq.size(), ClusterResult());
+    for (size_t k = 0; k < seq.size(); k++) {
+      solver.solve(flow, seq[k]->bodies, seq[k]->joints, seq[k]->contacts, out[k], nullptr, 7);
+      ASSERT_TRUE(out[k].ok);
+    }
+  };
+  std::vector<ClusterResult> r, q;
+  double break_even = 0.0;
+  int slow = 0;
+  for (double be = 1e-2; be < 1e2; be *= 1.1) {
+    run(be, {&near, &far}, r);
+    run(be, {&near, &other_far}, q);
+    if (r[1].factorisations > 0 || q[1].factorisations > 0) break;    // a slow solve above the limit
+    break_even = be;
+    slow = std::min(r[1].cg_iterations, q[1].cg_iterations);
+  }
+  ASSERT_GT(break_even, 0.0);
+  EXPECT_GT(slow, 20) << "the far solves are slow";
+  run(break_even, {&near, &far, &other_far, &near}, r);
+  EXPECT_EQ(r[0].factorisations, 1);
+  EXPECT_EQ(r[1].factorisations, 0);
+  EXPECT_EQ(r[2].factorisations, 0) << "one slow solve alone is not age";
+  EXPECT_GT(r[3].factorisations, 0) << "two slow solves in a row are";
+  run(break_even, {&near, &far, &near, &other_far, &near, &far, &near}, r);
+  for (size_t k = 1; k < r.size(); k++) {
+    EXPECT_EQ(r[k].factorisations, 0) << k;
+    EXPECT_GT(r[k].cg_iterations, 0) << k;
+  }
+}
+
 TEST(Cluster, KeptFactorThatFailsBuildsSAndFactorises)
 {
   // iterations that cannot reach their tolerance (1e-30) in the limit: the
