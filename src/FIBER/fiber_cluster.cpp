@@ -16,7 +16,7 @@
 namespace FiberNumerics {
 
 double set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
-               const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt)
+                 const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt)
 {
   // MODEL.md 4.3: Y = R_b diag(kb, kb, kt) psi; rigid (infinite) constants put
   // everything in the multiplier (C = 0, Y^n = 0), as in ChainSolver

@@ -47,7 +47,7 @@ struct ClusterJoint {             // + end of body a meets - end of body b = a +
 // and the stiffnesses (infinite: rigid, implicit only), as ChainSolver does;
 // returns |psi|, the hinge's deviation from its rest shape (MODEL.md 4.3)
 double set_hinge(ClusterJoint &J, const Eigen::Quaterniond &qa, const Eigen::Quaterniond &qb,
-               const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt);
+                 const Eigen::Quaterniond &rest, double kb, double kt, bool implicit, double dt);
 
 struct ClusterContact {
   int a, b;                       // bodies; the friction force +f acts on b, -f on a
