@@ -10,9 +10,12 @@
 # active-set passes and factorisations per solve, and the loop time per step.
 #
 #   bash bench/floc_size.sh <build dir> [<steps scale>]
-#   (steps scale 1: 200, 100, 20 and 400 steps of the four flocs; ~1-2 min)
+#   (steps scale 1: 200, 100, 20, 400 and 400 steps of the five flocs; ~1-2 min)
 # The fourth is still growing: a Fig. 6 helix floc at mu_s 20 (strain 75 of
 # a run of that point), 665 segments in its cluster, ~3 passes per solve.
+# The fifth is another run of that point at strain 1200: 765 segments, every
+# contact sticking, and one near-parallel contact whose point jumps between
+# the ends of its overlap from step to step (bench/README.md).
 set -u
 build=$(cd "$1" && pwd); scale=${2:-1}
 here=$(cd "$(dirname "$0")" && pwd)
@@ -57,4 +60,5 @@ fig5_theta0.6 floc_theta0.6.data 0.05 substep%2 200
 fig7_rp150_3e-9 floc_fig7_rp150_rate3e-9.data.gz 0.0323209 substep%2%drift%0.0005 100
 fig7_rp150_1e-9 floc_fig7_rp150_rate1e-9.data.gz 0.0969627 substep%2%drift%0.0005 20
 fig6_helix_growing floc_helix_growing.data.gz 0.05 substep%2%drift%0.0005 400
+fig6_helix_chatter floc_helix_chatter.data.gz 0.05 substep%2%drift%0.0005 400
 FLOCS
