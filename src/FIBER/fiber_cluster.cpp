@@ -472,6 +472,29 @@ void ClusterSolver::mobility_times(const std::vector<Vec6> &G, std::vector<Vec6>
   }
 }
 
+template <class Select, class One, class Four>
+bool ClusterSolver::by_fours(const Select &select, const One &one, const Four &four) const
+{
+  int pending[4], np = 0;
+  const auto flush_singles = [&]() {
+    for (int q = 0; q < np; q++)
+      if (!one(pending[q])) return false;
+    np = 0;
+    return true;
+  };
+  for (int K = 0; K < nchains; K++) {
+    if (!select(K)) continue;
+    const Chain &c = *chains[K];
+    if (np > 0 && (chains[pending[0]]->B != c.B || chains[pending[0]]->nbody != c.nbody) && !flush_singles())
+      return false;
+    pending[np++] = K;
+    if (np < 4) continue;
+    if (!four(pending)) return false;
+    np = 0;
+  }
+  return flush_singles();
+}
+
 /* x_K = W_K^-1 r_K for the chains with select(K): prepare(K, x) writes r_K
    into x (the chain's rows of a vector at its offset), finish(K, x) reads
    the solution; four chains of one length and block size are solved at
@@ -480,35 +503,26 @@ void ClusterSolver::mobility_times(const std::vector<Vec6> &G, std::vector<Vec6>
 template <class Select, class Prepare, class Finish>
 void ClusterSolver::solve_chains(double *x, const Select &select, const Prepare &prepare, const Finish &finish) const
 {
-  int pending[4], np = 0;
-  const auto flush_singles = [&]() {
-    for (int q = 0; q < np; q++) {
-      const int K = pending[q];
-      double *xk = x + chains[K]->off;
-      prepare(K, xk);
-      chains[K]->solve(xk);
-      finish(K, xk);
-    }
-    np = 0;
+  const auto one = [&](int K) {
+    double *xk = x + chains[K]->off;
+    prepare(K, xk);
+    chains[K]->solve(xk);
+    finish(K, xk);
+    return true;
   };
-  for (int K = 0; K < nchains; K++) {
-    if (!select(K)) continue;
-    const Chain &c = *chains[K];
-    if (np > 0 && (chains[pending[0]]->B != c.B || chains[pending[0]]->nbody != c.nbody)) flush_singles();
-    pending[np++] = K;
-    if (np < 4) continue;
+  const auto four = [&](const int *K) {
     const Chain *group[4];
     double *xs[4];
     for (int q = 0; q < 4; q++) {
-      group[q] = chains[pending[q]];
+      group[q] = chains[K[q]];
       xs[q] = x + group[q]->off;
-      prepare(pending[q], xs[q]);
+      prepare(K[q], xs[q]);
     }
     Chain::solve4(group, xs);
-    for (int q = 0; q < 4; q++) finish(pending[q], xs[q]);
-    np = 0;
-  }
-  flush_singles();
+    for (int q = 0; q < 4; q++) finish(K[q], xs[q]);
+    return true;
+  };
+  by_fours(select, one, four);
 }
 
 /* ----------------------------------------------------------------------
@@ -585,17 +599,13 @@ bool ClusterSolver::factor_chains(const std::vector<ClusterBody> &bodies, const 
     nchains++;
   }
   // the factors, four chains of one length and block size at once
-  for (int K = 0; K < nchains;) {
-    int e = K + 1;
-    while (e < nchains && e - K < 4 && chains[e]->B == chains[K]->B && chains[e]->nbody == chains[K]->nbody) e++;
-    if (e - K == 4) {
-      if (!Chain::factor4(&chains[K])) return false;
-    } else {
-      for (int k = K; k < e; k++)
-        if (!chains[k]->factor()) return false;
-    }
-    K = e;
-  }
+  const bool factored = by_fours(
+      [](int) { return true; }, [this](int K) { return chains[K]->factor(); },
+      [this](const int *K) {
+        Chain *group[4] = {chains[K[0]], chains[K[1]], chains[K[2]], chains[K[3]]};
+        return Chain::factor4(group);
+      });
+  if (!factored) return false;
   rhsJ.assign(rows_total, 0.0);
   zJ.resize(rows_total);
   lamJ.resize(rows_total);
@@ -1359,8 +1369,9 @@ void ClusterSolver::solve(const AmbientFlow &flow, const std::vector<ClusterBody
   if (static_cast<int>(rows.size()) > schur_dense_max) {    // the records' normal forces, by position
     std::vector<double> &base = schur->base_now;
     base.assign(rows.size(), 0.0);
-    for (int r = 0; r < static_cast<int>(rows.size()) && carry_normal_force; r++)
-      if (rows[r].normal) base[schur->rank[r]] = contacts[rows[r].contact].fn;
+    if (carry_normal_force)
+      for (int r = 0; r < static_cast<int>(rows.size()); r++)
+        if (rows[r].normal) base[schur->rank[r]] = contacts[rows[r].contact].fn;
   }
   if (!same_pattern || kept_factor_limit() < 0 || schur->skip > 0) {
     set_couplings(contacts);

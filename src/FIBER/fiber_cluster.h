@@ -218,6 +218,11 @@ class ClusterSolver {
   void add_chain_forces(int K, const double *lambda, std::vector<Vec6> &gen) const;    // += J_K^T lambda
   void add_row_force(int r, double l, std::vector<Vec6> &gen) const;
   void mobility_times(const std::vector<Vec6> &gen, std::vector<Vec6> &out) const;
+  // the chains with select(K) in order, four of one length and block size
+  // at a time (four(K[4])), the others one by one (one(K)); false at the
+  // first call that returns false
+  template <class Select, class One, class Four>
+  bool by_fours(const Select &select, const One &one, const Four &four) const;
   template <class Select, class Prepare, class Finish>
   void solve_chains(double *x, const Select &select, const Prepare &prepare, const Finish &finish) const;
   void known_forces(const std::vector<ClusterContact> &contacts);
