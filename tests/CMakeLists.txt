@@ -20,7 +20,7 @@ set_tests_properties(lammps_physics PROPERTIES
 
 # script tests: lmp_fiber as a subprocess (errors exit the process; MPI runs;
 # the seeded fuzz test of bad data files and input scripts)
-foreach(t errors mpi fuzz install)
+foreach(t errors mpi keywords fuzz install)
   add_test(NAME ${t} COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_${t}.py)
   set_tests_properties(${t} PROPERTIES TIMEOUT 900
     ENVIRONMENT "FIBER_BUILD_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1")
@@ -28,6 +28,8 @@ endforeach()
 # 4 ranks oversubscribed on 2 cores: ~110 s idle, ~800 s beside other jobs;
 # the timeout is a guard against hangs, not a measure of speed
 set_tests_properties(mpi PROPERTIES LABELS mpi TIMEOUT 1800)
+# every time-integration keyword combination on 1 and 2 ranks, with restarts (~1 min)
+set_tests_properties(keywords PROPERTIES LABELS mpi)
 # frictional suspensions at reduced strain: stability, paper Figs. 4 and 5 (~10 min)
 add_test(NAME friction_validation COMMAND ${FIBER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_friction_validation.py)
 set_tests_properties(friction_validation PROPERTIES TIMEOUT 3600 LABELS validation

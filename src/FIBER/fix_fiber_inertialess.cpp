@@ -150,15 +150,21 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
   local_max[0] = local_max[1] = global_max[0] = global_max[1] = 0.0;
   times[0] = times[1] = times[2] = t_fix = 0.0;
 
+  // Atom::add_callback registers the fix under construction (the last one):
+  // it must be called here, not in init. Per-atom arrays are needed for
+  // ab2's history and for heun's start with substep (init decides whether
+  // the default scheme becomes heun, so both are provided for then)
   if (scheme == AB2) {
     restart_peratom = 1;
     grows_history = true;
     grow_arrays(atom->nmax);
-    atom->add_callback(Atom::GROW);
-    grow_callback = true;
     atom->add_callback(Atom::RESTART);
     for (int i = 0; i < atom->nmax; i++)
       for (int k = 0; k < NHIST; k++) history[i][k] = 0.0;
+  }
+  if (scheme == AB2 || (scheme == HEUN && substep_efolds > 0.0)) {
+    atom->add_callback(Atom::GROW);
+    grow_callback = true;
   }
 }
 
@@ -217,10 +223,10 @@ void FixFiberInertialess::init()
   if (scheme == HEUN && substep_efolds > 0.0 && !start_migrates) {
     // final_integrate may take a heun step again from its start after the
     // lists were rebuilt (judge_step_end): its start moves with the atoms
+    if (!grow_callback)    // substep was given with the default scheme or heun: the constructor registered it
+      error->all(FLERR, "Fix fiber/inertialess: heun with substep needs per-atom storage that was not set up");
     start_migrates = true;
     grow_arrays(atom->nmax);
-    if (!grow_callback) atom->add_callback(Atom::GROW);
-    grow_callback = true;
   }
   maxexchange = (grows_history ? NHIST : 0) + (start_migrates ? START_WIDTH : 0);
   if (drift_bound > 0.0 && (scheme != HEUN || !joint))
@@ -910,6 +916,10 @@ int FixFiberInertialess::pack_restart(int i, double *buf)
 
 void FixFiberInertialess::unpack_restart(int nlocal, int nth)
 {
+  // LAMMPS hands a fix the per-atom data its ID wrote whatever its scheme
+  // now is: a restart of ab2 (or of the default, ab2 at construction) read
+  // with scheme heun or euler has no history to fill, and none to use
+  if (!history) return;
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);

@@ -125,9 +125,11 @@ run 200
 # the bound (measured on the joints of every rank, with ghosts across ranks
 # and the sheared boundary); such steps are taken again. The decisions and
 # every sub-step's force evaluation, solve and box are global; the counts
-# (f_move[15], f_move[17], f_move[18]) are in the compared output
+# (f_move[15], f_move[17], f_move[18]) are in the compared output. The
+# scheme is given (heun, the default here): the start that moves with its
+# atoms is then set up by another path than the default's
 FLOC_SUBSTEP = FLOC.replace("fix move all fiber/inertialess eta0 1.0\n",
-                            "fix move all fiber/inertialess eta0 1.0 substep 1 drift 2e-5\n").replace(
+                            "fix move all fiber/inertialess eta0 1.0 scheme heun substep 1 drift 2e-5\n").replace(
     "f_move[10] file stress.txt", "f_move[10] f_move[15] f_move[17] f_move[18] file stress.txt")
 
 
