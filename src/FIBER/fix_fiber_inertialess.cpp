@@ -337,6 +337,9 @@ void FixFiberInertialess::solve_velocities(VelocitySolve::Stage stage, bool proj
   const AmbientFlow flow = current_flow();
   solve.dt = dtv;
   exchange->run(solve, flow, stage, project);
+  step_solves[0] += 1.0;
+  step_solves[1] += solve.stats().factorisations;
+  step_solves[2] += solve.stats().cg_iterations;
   if (stage == VelocitySolve::Stage::Full) {
     churn[0] += solve.stats().slid_before;
     churn[1] += solve.stats().restuck;
@@ -435,6 +438,7 @@ void FixFiberInertialess::setup(int /*vflag*/)
   // The velocities of the configuration at the start of the run. The AB2
   // history stays what the last step of the previous run (or the restart
   // file) left, so "run N; run N" equals "run 2N".
+  step_solves[0] = step_solves[1] = step_solves[2] = 0.0;
   solve_velocities(VelocitySolve::Stage::Full, false, false);
   times[0] = times[1] = times[2] = t_fix = 0.0;    // the run's own solves from here
   last_substeps = 1;
@@ -496,6 +500,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
 
+  step_solves[0] = step_solves[1] = step_solves[2] = 0.0;
   if (update->firststep != set_up_steps[0] || update->laststep != set_up_steps[1]) continue_deform();
   if (resolve_first) {
     solve_velocities(VelocitySolve::Stage::Full, false, false);
@@ -765,13 +770,14 @@ double FixFiberInertialess::compute_vector(int n)
   if (max_stamp != update->ntimestep) {
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
     const FiberNumerics::SolveStats &st = solve.stats();
-    const double sums[6] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
+    const double sums[8] = {static_cast<double>(st.sticking), static_cast<double>(st.sliding),
                             static_cast<double>(st.clusters), static_cast<double>(st.implicit_normals),
-                            static_cast<double>(st.factorisations), static_cast<double>(st.cg_iterations)};
+                            static_cast<double>(st.factorisations), static_cast<double>(st.cg_iterations),
+                            step_solves[1], step_solves[2]};
     const double maxs[8] = {static_cast<double>(st.passes), st.cluster_residual, static_cast<double>(st.largest_cluster),
                             st.gap_change, st.gap_efolds, static_cast<double>(st.contact_rows), st.factor_entries,
                             st.factor_multiply_adds};
-    MPI_Allreduce(sums, contact_sum, 6, MPI_DOUBLE, MPI_SUM, world);
+    MPI_Allreduce(sums, contact_sum, 8, MPI_DOUBLE, MPI_SUM, world);
     MPI_Allreduce(maxs, contact_max, 8, MPI_DOUBLE, MPI_MAX, world);
     max_stamp = update->ntimestep;
   }
@@ -798,7 +804,10 @@ double FixFiberInertialess::compute_vector(int n)
     case CG_ITERATIONS: return contact_sum[5];
     case CONTACT_ROWS: return contact_max[5];
     case FACTOR_ENTRIES: return contact_max[6];
-    default: return contact_max[7];
+    case FACTOR_WORK: return contact_max[7];
+    case STEP_SOLVES: return step_solves[0];    // every rank takes part in every solve
+    case STEP_FACTORISATIONS: return contact_sum[6];
+    default: return contact_sum[7];
   }
 }
 

@@ -53,7 +53,10 @@ class FixFiberInertialess : public Fix {
     CONTACT_ROWS,        // contact rows of the largest cluster's constraint problem
     FACTOR_ENTRIES,      // entries of the largest factor of one (sparse or dense)
     FACTOR_WORK,         // multiply-adds of one factorisation of the costliest
-    NOUTPUT = FACTOR_WORK
+    STEP_SOLVES,         // velocity solves of the last step (heun's two, sub-steps', steps taken again)
+    STEP_FACTORISATIONS, // sparse factorisations of large clusters over them
+    STEP_CG_ITERATIONS,  // conjugate-gradient iterations on kept factors over them
+    NOUTPUT = STEP_CG_ITERATIONS
   };
 
   static constexpr double DEFAULT_REUSE_TOLERANCE = 1e-12;    // keyword reuse_factor
@@ -119,10 +122,14 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals,
-  // factorisations, CG iterations) and maxima (passes, residual, largest
+  // factorisations, CG iterations, and the last two over the step's solves) and maxima (passes, residual, largest
   // cluster, gap change, gap e-folds, contact rows, factor entries, factor
   // multiply-adds)
-  double contact_sum[6], contact_max[8];
+  double contact_sum[8], contact_max[8];
+  // this rank's count over the velocity solves of the current step (from its
+  // start in initial_integrate, or the run's set-up): solves, factorisations,
+  // CG iterations (outputs 24-26; the last two summed over the ranks)
+  double step_solves[3] = {0.0, 0.0, 0.0};
   // this rank's clusters, summed over the Full solves since the fix was
   // defined (SolveStats): slid_before, restuck, released, and the Full
   // solves; extract("active_set_changes"), for benchmarks, which starts

@@ -828,3 +828,56 @@ TEST(Friction, KeptFactorisationsFollowTheDirectSolve)
   EXPECT_LT(std::fabs(kept[2] - direct[2]), 1e-11 * std::fabs(direct[2]));
   EXPECT_EQ(kept[3], direct[3]);
 }
+
+TEST(Friction, StepCountsSumEverySolveOfTheStep)
+{
+  // A Fig. 6 helix floc still growing (bench/data, strain 75 of a run at
+  // mu_s 20: one cluster of ~660 segments, > 100 contact rows, so every
+  // solve of it is on the sparse path): outputs 24-26 count the velocity
+  // solves of the last step and their factorisations and iterations, where
+  // 19-20 see only the step's last solve. Whole steps: one solve per euler
+  // step, two per heun step (predictor, corrector). With sub-steps: at
+  // least two per sub-step; with reuse_factor no every solve of the floc
+  // factorises at least once. With kept factors (the default), in the
+  // dense floc of the Fig. 5 study whose solves iterate (the growing one
+  // factorises every solve), the step's iterations include those of its
+  // last solve
+  const auto run = [](const std::string &keywords, int steps, const std::string &data = "floc_helix_growing.data.gz") {
+    Lammps L;
+    L.cmds(std::string("units lj\natom_style fiberseg\nbond_style zero\nread_data ") + FIBER_BENCH_DATA + "/" +
+           data + "\nbond_coeff *\nspecial_bonds lj 0.0 1.0 1.0\n"
+           "pair_style fiber/friction normal implicit\npair_coeff * * scaled 900 20 20\ntimestep 0.004\n"
+           "fix flow all deform 1 xz erate 1.0 remap v flip yes\n"
+           "fix move all fiber/inertialess eta0 1.0" + keywords + "\nfix joint all fiber/joint seff 0.05\nrun 1");    // not run 0: the scaled law needs the shear
+    std::vector<std::array<double, 7>> out;
+    for (int step = 0; step < steps; step++) {
+      L.cmds("run 1 pre no post no");
+      LAMMPS_NS::Fix *f = L.fix("move");
+      out.push_back({output(f, FixFiberInertialess::SUBSTEPS), output(f, FixFiberInertialess::STEP_SOLVES),
+                     output(f, FixFiberInertialess::STEP_FACTORISATIONS),
+                     output(f, FixFiberInertialess::STEP_CG_ITERATIONS), output(f, FixFiberInertialess::FACTORISATIONS),
+                     output(f, FixFiberInertialess::CG_ITERATIONS), output(f, FixFiberInertialess::CONTACT_ROWS)});
+    }
+    return out;
+  };
+  for (const auto &o : run(" scheme euler", 3)) EXPECT_EQ(o[1], 1.0);
+  for (const auto &o : run(" scheme heun", 3)) EXPECT_EQ(o[1], 2.0);
+  int substepped = 0;
+  for (const auto &o : run(" substep 2 reuse_factor no", 8)) {
+    substepped += o[0] > 1.0;
+    EXPECT_GT(o[6], 100.0);    // the sparse path
+    EXPECT_GE(o[1], 2.0 * o[0]);
+    EXPECT_GE(o[2], o[1]);
+    EXPECT_GE(o[2], o[4]);
+    EXPECT_EQ(o[3], 0.0);
+  }
+  EXPECT_GT(substepped, 0);
+  double iterations = 0.0;
+  for (const auto &o : run(" substep 2", 8, "floc_theta0.6.data")) {
+    EXPECT_GE(o[1], 2.0 * o[0]);
+    EXPECT_GE(o[2], o[4]);
+    EXPECT_GE(o[3], o[5]);
+    iterations += o[3];
+  }
+  EXPECT_GT(iterations, 0.0);
+}
