@@ -63,6 +63,10 @@ def _parser():
                     help="with --substep: take a step again in sub-steps when it leaves a joint open by more "
                          "than D segment half-lengths (fix fiber/inertialess drift; 5e-4 keeps the helix flocs' "
                          "joint gaps below 1e-3, bench/README.md); writes FIG_substepE_driftD.*")
+    ap.add_argument("--scheme", choices=("heun", "euler"),
+                    help="time integration of the suspensions (fix fiber/inertialess scheme; default heun, "
+                         "two velocity solves per step); euler takes one per step, first order (bench/README.md "
+                         "measures what it costs in accuracy); writes FIG..._euler.*")
     ap.add_argument("--window-from", dest="window_from", type=float,
                     help="averaging window starts at this fraction of the strain at the earliest "
                          "(default 1/3, --quick 1/2; later if the steady state starts later)")
@@ -107,8 +111,10 @@ def main(argv=None):
         ap.error(f"--substep {a.substep:g}: give e-folds > 0")
     if a.drift is not None and not (a.drift > 0 and a.substep):
         ap.error(f"--drift {a.drift:g}: give a bound > 0, together with --substep (it takes steps again in sub-steps)")
+    if a.drift is not None and a.scheme == "euler":
+        ap.error("--drift bounds the joint gaps of heun steps: it cannot be used with --scheme euler")
     opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
-                   drift=a.drift,
+                   drift=a.drift, scheme=a.scheme,
                    jobs=a.jobs, nice=a.nice, out=a.out, resume=a.resume, overwrite=a.overwrite,
                    exe=os.path.abspath(exe) if exe else None, only=a.only,
                    window_from=a.window_from, checkpoint=a.checkpoint, plot=not a.no_plot,

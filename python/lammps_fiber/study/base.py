@@ -31,6 +31,7 @@ class Options:
     friction: str = "loaded"      # friction range, scene.FRICTION_RANGES
     substep: float = None         # fix fiber/inertialess substep; None: whole steps
     drift: float = None           # fix fiber/inertialess drift (with substep); None: no bound
+    scheme: str = None            # fix fiber/inertialess scheme; None: its default (heun)
     jobs: int = 1
     nice: int = None              # niceness of the workers (and their autogroups); None: unchanged
     out: str = None
@@ -100,13 +101,15 @@ class Study:
     def tag(self, opts):
         """Output name: FIG, with _friction_gap for friction out to the gap
         cutoff, _substep<E> for sub-steps (--substep E), _drift<D> for
-        their joint-drift bound (--drift D) and _dt<DT> for a time step
+        their joint-drift bound (--drift D), _euler for scheme euler
+        (--scheme euler) and _dt<DT> for a time step
         other than the study's default (--dt DT): each variant has its own
         points, CSV and figure beside the others."""
         default_dt = self.dt(replace(opts, dt=None))
         return (self.name + ("" if opts.friction == "loaded" else f"_friction_{opts.friction}")
                 + (f"_substep{opts.substep:g}" if opts.substep else "")
                 + (f"_drift{opts.drift:g}" if opts.drift else "")
+                + (f"_{opts.scheme}" if opts.scheme and opts.scheme != "heun" else "")
                 + (f"_dt{opts.dt:g}" if opts.dt is not None and opts.dt != default_dt else ""))
 
     def checkpoint(self, opts, strain=None):
@@ -119,7 +122,8 @@ class Study:
         """A suspension point with this study's strain, dt and friction range.
         com: strain between samples of the fiber centres (default 1, quick 0.5);
         cost_limit: see strain()."""
-        sc = SuspensionScene(friction=opts.friction, substep=opts.substep, drift=opts.drift, **scene)
+        sc = SuspensionScene(friction=opts.friction, substep=opts.substep, drift=opts.drift,
+                             scheme=opts.scheme, **scene)
         if com is None:
             com = 0.5 if opts.quick else 1.0
         params = dict(params)

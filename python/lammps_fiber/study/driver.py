@@ -341,6 +341,7 @@ def run_study(study, opts, progress=None):
              f"friction range: {opts.friction} ({'a h < 5, h < b/4: pair_style fiber/friction default' if opts.friction == 'loaded' else 'friction out to the gap cutoff h_c = b: friction_cutoff b'})",
              f"sub-steps: {f'fix fiber/inertialess substep {opts.substep:g}' if opts.substep else 'none (whole steps)'}"
              f"{f' drift {opts.drift:g} (jointed fibers)' if opts.drift else ''}",
+             f"time integration: fix fiber/inertialess scheme {opts.scheme or 'heun'}",
              CONTACTS, ERRORS,
              f"LAMMPS loop time per strain unit: {min(cost):.3g} - {max(cost):.3g} s "
              f"(this machine)"]

@@ -87,6 +87,8 @@ def sub_step_variants(png_path, name):
         line = next((h for h in head if h.startswith("sub-steps: ")), "sub-steps: none")
         label = "whole steps" if "none" in line else line[len("sub-steps: "):].replace("fix fiber/inertialess ", "")
         dt = re.search(r"_dt([0-9.e+-]+)$", tag)    # another time step (--dt): say which
+        if re.search(r"_euler(_|$)", tag):    # scheme euler (--scheme)
+            label += ", scheme euler"
         if dt:
             label += f", dt gdot {dt.group(1)}"
         found.append((label, _numbers(rows)))

@@ -33,6 +33,8 @@ __all__ = ["SuspensionScene", "OrbitScene", "scene_from_dict", "SERIES_COLUMNS",
 
 HALFLEN = 1.0
 FRICTION_RANGES = ("loaded", "gap")
+# time integration of the suspensions (fix fiber/inertialess scheme); None: the fix's default, heun
+SCHEMES = (None, "heun", "euler")
 
 # columns of series.part<k>.dat (fix ave/time), in this order
 SERIES_COLUMNS = ["step", "sxx", "syy", "szz", "sxy", "sxz", "syz", "eta_sp", "n1", "sxz_contact",
@@ -57,6 +59,7 @@ class SuspensionScene:
     min_gap: float = 0.5         # smallest initial surface gap, in radii b
     substep: float = None        # fix fiber/inertialess substep (e-folds); None: whole steps
     drift: float = None          # fix fiber/inertialess drift (with substep); None: no bound
+    scheme: str = None           # fix fiber/inertialess scheme (heun, euler); None: the fix's default (heun here)
     snapshots: bool = False      # dump the segments (render recipe) at every checkpoint
     kind: str = field(default="suspension", init=False)
 
@@ -72,6 +75,10 @@ class SuspensionScene:
             raise ValueError(f"substep {self.substep!r} is not allowed; give e-folds > 0 or None")
         if self.drift is not None and not (self.drift > 0 and self.substep):
             raise ValueError(f"drift {self.drift!r} is not allowed; give a bound > 0 together with substep, or None")
+        if self.scheme not in SCHEMES:
+            raise ValueError(f"scheme {self.scheme!r} is unknown; allowed: {', '.join(s for s in SCHEMES if s)} or None")
+        if self.drift is not None and self.scheme == "euler":
+            raise ValueError("drift bounds the joint gaps of heun steps; it cannot be used with scheme euler")
 
     @property
     def length(self):
@@ -126,6 +133,7 @@ class SuspensionScene:
                   f"pair_coeff      * * scaled 900 20 {self.mu_s:g} 0.0",
                   "fix             flow all deform 1 xz erate 1.0 remap v flip yes",
                   "fix             move all fiber/inertialess eta0 1.0"
+                  + (f" scheme {self.scheme}" if self.scheme else "")
                   + (f" substep {self.substep:g}" if self.substep else "")
                   + (f" drift {self.drift:g}" if self.drift and self.nseg > 1 else "")]
         if self.nseg > 1:
@@ -172,6 +180,7 @@ class SuspensionScene:
         return (f"N_seg {self.nseg}, r_p {self.rp:g}, theta_eq {self.theta:g}, phi_eq {self.phi:g}, "
                 f"{conc} ({self.n_fibers} fibers, zeta {self.zeta:g}), {stiff}, mu_s {self.mu_s:g}, "
                 f"friction {self.friction}, seed {self.seed}"
+                + (f", scheme {self.scheme}" if self.scheme else "")
                 + (f", substep {self.substep:g}" if self.substep else "")
                 + (f", drift {self.drift:g}" if self.drift and self.nseg > 1 else ""))
 
