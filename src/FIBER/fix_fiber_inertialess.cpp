@@ -95,7 +95,7 @@ FixFiberInertialess::FixFiberInertialess(LAMMPS *lmp, int narg, char **arg) :
         drift_bound = utils::numeric(FLERR, val, false, lmp);
         if (!(drift_bound > 0.0))
           error->all(FLERR, fmt::format("Fix fiber/inertialess drift {} is not allowed; give no (the default) or "
-                                        "the largest joint gap a heun step may leave, relative to the "
+                                        "the largest joint gap a step may leave, relative to the "
                                         "segment half-length, > 0, e.g. 5e-4", val));
       }
     } else if (key == "reuse_factor") {
@@ -229,9 +229,9 @@ void FixFiberInertialess::init()
     grow_arrays(atom->nmax);
   }
   maxexchange = (grows_history ? NHIST : 0) + (start_migrates ? START_WIDTH : 0);
-  if (drift_bound > 0.0 && (scheme != HEUN || !joint))
-    error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a heun step leaves: it needs "
-                                  "scheme heun (this fix has {}) and a fix fiber/joint{}",
+  if (drift_bound > 0.0 && (scheme == AB2 || !joint))
+    error->all(FLERR, fmt::format("Fix fiber/inertialess drift bounds the joint gaps a heun or euler step leaves: it "
+                                  "needs scheme heun or euler (this fix has {}) and a fix fiber/joint{}",
                                   scheme == EULER ? "euler" : scheme == AB2 ? "ab2" : "heun",
                                   joint ? "" : " (there is none)"));
   solve.hinges = joint && joint->hinges_implicit() ? FiberNumerics::HingeMode::Implicit
@@ -560,7 +560,14 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
       for (int i = 0; i < nlocal; i++)
         if (mask[i] & groupbit)
           for (int k = 0; k < 3; k++) history[i][6 + k] = dtv * v[i][k];
+    if (drift_bound > 0.0) box_state(box_start);    // (drift needs substep: euler, never ab2)
     euler_step(1.0);
+    if (drift_bound > 0.0 && drift_global > drift_bound) {
+      // the whole step left a joint open by more than the bound: again from
+      // its start in ceil(sqrt(gap/d)) sub-steps, the gap falling as h^2
+      restore_start(0.0);
+      substep(efolds, std::ceil(std::sqrt(drift_global / drift_bound)), true);
+    }
     history_valid = ab2;
     history_dt = dtv;
     check_reneighbor();
@@ -596,6 +603,37 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
    changes the box inside initial_integrate.)
 ------------------------------------------------------------------------- */
 
+/* x += dt v, q <- exp(dt w/2) q for the owned atoms of the group: an euler
+   (sub-)step, heun's predictor; keep: their start (x, v, omega, quat) into
+   start first, which restore_start takes them again from */
+
+template <bool keep> void FixFiberInertialess::advance_euler()
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double **quat = AtomVecFiberSeg::quat_of(atom);
+  const int *mask = atom->mask;
+  if (keep && atom->nmax > nmax_start) {
+    nmax_start = atom->nmax;
+    memory->grow(start, nmax_start, START_WIDTH, "fiber/inertialess:start");
+  }
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    if constexpr (keep) {
+      double *s0 = start[i];
+      for (int k = 0; k < 3; k++) {
+        s0[k] = x[i][k];
+        s0[3 + k] = v[i][k];
+        s0[6 + k] = omega[i][k];
+      }
+      for (int k = 0; k < 4; k++) s0[9 + k] = quat[i][k];
+    }
+    for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
+    FiberNumerics::quat_advance(quat[i], omega[i], dtv);
+  }
+}
+template void FixFiberInertialess::advance_euler<false>();
+template void FixFiberInertialess::advance_euler<true>();
+
 /* ----------------------------------------------------------------------
    Heun (explicit trapezoidal) step on the Lie group (a whole step, or a
    sub-step that ends at the fraction t_end of the step): predictor
@@ -613,23 +651,7 @@ void FixFiberInertialess::heun_step(double t_end)
   double **quat = AtomVecFiberSeg::quat_of(atom);
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  if (atom->nmax > nmax_start) {
-    nmax_start = atom->nmax;
-    memory->grow(start, nmax_start, START_WIDTH, "fiber/inertialess:start");
-  }
-  // predictor
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    double *s0 = start[i];
-    for (int k = 0; k < 3; k++) {
-      s0[k] = x[i][k];
-      s0[3 + k] = v[i][k];
-      s0[6 + k] = omega[i][k];
-      x[i][k] += dtv * v[i][k];
-    }
-    for (int k = 0; k < 4; k++) s0[9 + k] = quat[i][k];
-    FiberNumerics::quat_advance(quat[i], omega[i], dtv);
-  }
+  advance_euler<true>();    // predictor
   set_box(t_end);
   comm->forward_comm();    // ghosts at the predicted state for the joint solve
   // the predictor's solve: fibers solved alone refine the factorisation of

@@ -172,7 +172,7 @@ class FixFiberInertialess : public Fix {
   bigint substep_stale;     // ...whose sub-steps went past the lists' half-skin bound
   bigint substep_late;      // ...that heun's predictor sent back to be sub-stepped
   // keyword drift: the largest joint gap relative to the half-length that a
-  // heun step or sub-step may leave for the next projection to close
+  // heun or euler step or sub-step may leave for the next projection to close
   // (MODEL.md 7.3b), 0 for no bound; drift_global: that gap after the last
   // one measured
   double drift_global, drift_bound;
@@ -232,6 +232,7 @@ class FixFiberInertialess : public Fix {
   void set_box(double frac);
   void put_box(const double *b);
   void euler_step(double t_end);
+  template <bool keep> void advance_euler();    // x += dt v, q advanced by dt w; keep: the start into start first
 
   void choose_scheme();
   void advance_box();

@@ -261,6 +261,14 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     if (scheme == HEUN) heun_step(t_end);
     else euler_step(t_end);
     defer_speed = false;
+    // an euler sub-step that left a joint open by more than the bound is
+    // taken again (once) from its start, in ceil(sqrt(gap/d)) parts (as heun's below)
+    if (scheme == EULER && drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
+      restore_start(t);
+      planned = std::ceil(std::sqrt(drift_global / drift_bound)) * parts;
+      redone = retaking = true;
+      continue;
+    }
     if (scheme == HEUN) {
       const double late = late_estimates(move);
       if ((relaxed && late > substep_efolds) || move > bound) {
@@ -532,17 +540,20 @@ void FixFiberInertialess::put_box(const double *b)
   domain->set_local_box();
 }
 
-/* an explicit Euler (sub-)step that ends at the fraction t_end of the step */
+/* an explicit Euler (sub-)step that ends at the fraction t_end of the step.
+   With the keyword drift it keeps its start (restore_start takes it again)
+   and puts the largest joint gap it left into drift_global: Euler leaves a
+   joint open by ~ l (|w| dt)^2 / 2 (the joint points move along tangents),
+   first order, so the bound matters more than for heun */
 
 void FixFiberInertialess::euler_step(double t_end)
 {
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  double **quat = AtomVecFiberSeg::quat_of(atom);
-  const int *mask = atom->mask;
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    for (int k = 0; k < 3; k++) x[i][k] += dtv * v[i][k];
-    FiberNumerics::quat_advance(quat[i], omega[i], dtv);
-  }
+  const bool keep = drift_bound > 0.0;
+  if (keep) advance_euler<true>();
+  else advance_euler<false>();
   set_box(t_end);
+  if (keep) {
+    const double mine = local_drift();
+    MPI_Allreduce(&mine, &drift_global, 1, MPI_DOUBLE, MPI_MAX, world);
+  }
 }

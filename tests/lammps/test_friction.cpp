@@ -757,7 +757,7 @@ TEST(Friction, AStepTakenAgainAtItsEndTalliesTheVirialOfItsEnd)
   }
 }
 
-TEST(Friction, DriftBoundTakesHeunStepsAgainInSubsteps)
+TEST(Friction, DriftBoundTakesHeunAndEulerStepsAgainInSubsteps)
 {
   // A straight 5-segment fiber released towards a bent rest shape (theta_eq
   // 0.6, kappa 50) at dt 0.01: its hinges relax within a few steps, so the
@@ -765,18 +765,21 @@ TEST(Friction, DriftBoundTakesHeunStepsAgainInSubsteps)
   // ~ l dt^2 |w| |dw| (2.9e-4 l after the first step, measured) for the
   // next projection to close. With 'drift 1e-4' a whole step that leaves
   // more is taken again in ceil(sqrt(gap / 1e-4)) sub-steps, the gap falling
-  // as h^2: every step must then end below the bound. pair fiber/friction
-  // is there because substep needs it; the fiber has no contacts.
+  // as h^2: every step must then end below the bound. Euler (first order)
+  // leaves ~ l (|w| dt)^2 / 2, more; the same bound must hold for it.
+  // pair fiber/friction is there because substep needs it; the fiber has no
+  // contacts.
   const Eigen::Quaterniond qx = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX());
   write_fibers(tmp("drift.data"), 20.0, {{5, 1.0, 0.05, 0.0, 0.0, qx, {10, 10, 10}}});
   struct Run {
     double gap = 0.0, redone = 0.0;
   };
-  const auto run = [&](const std::string &drift) {
+  const auto run = [&](const std::string &drift, const std::string &scheme) {
     Lammps L;
     L.cmds("units lj\natom_style fiberseg\nbond_style zero\nread_data " + tmp("drift.data") +
            "\nbond_coeff *\nspecial_bonds lj 0.0 1.0 1.0\npair_style fiber/friction normal implicit\n"
-           "pair_coeff * * 1 20\ntimestep 0.01\nfix move all fiber/inertialess eta0 1.0 substep 2 " + drift +
+           "pair_coeff * * 1 20\ntimestep 0.01\nfix move all fiber/inertialess eta0 1.0 scheme " + scheme + " substep 2 " +
+           drift +
            "\nfix joint all fiber/joint kappa 50 shape 0.6 0\nrun 0");
     Run r;
     for (int step = 0; step < 30; step++) {
@@ -786,13 +789,15 @@ TEST(Friction, DriftBoundTakesHeunStepsAgainInSubsteps)
     r.redone = output(L.fix("move"), FixFiberInertialess::SUBSTEP_DRIFT);
     return r;
   };
-  const Run whole = run(""), bounded = run("drift 1e-4");
-  std::printf("[ drift ] largest joint gap / l: whole steps %.3e, drift 1e-4 %.3e (%g steps taken again)\n",
-              whole.gap, bounded.gap, bounded.redone);
-  EXPECT_GT(whole.gap, 2e-4);    // the scene needs the bound
-  EXPECT_EQ(whole.redone, 0.0);
-  EXPECT_GT(bounded.redone, 0.0);
-  EXPECT_LE(bounded.gap, 1e-4);
+  for (const std::string scheme : {"heun", "euler"}) {
+    const Run whole = run("", scheme), bounded = run("drift 1e-4", scheme);
+    std::printf("[ drift ] %s: largest joint gap / l: whole steps %.3e, drift 1e-4 %.3e (%g steps taken again)\n",
+                scheme.c_str(), whole.gap, bounded.gap, bounded.redone);
+    EXPECT_GT(whole.gap, 2e-4);    // the scene needs the bound
+    EXPECT_EQ(whole.redone, 0.0);
+    EXPECT_GT(bounded.redone, 0.0);
+    EXPECT_LE(bounded.gap, 1e-4);
+  }
 }
 
 TEST(Friction, KeptFactorisationsFollowTheDirectSolve)

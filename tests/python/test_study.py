@@ -144,18 +144,16 @@ def test_drift_reaches_the_input_and_the_header():
 def test_scheme_euler_reaches_the_input_and_the_header():
     out = os.path.join(TMP, "euler")
     r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
-               "--scheme", "euler", "--out", out])
-    check("a study with --substep 2 --scheme euler runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6_substep2_euler", "u_mu5_s1", "in.part0")) as f:
+               "--drift", "5e-4", "--scheme", "euler", "--out", out])
+    check("a study with --substep 2 --drift 5e-4 --scheme euler runs (exit 0)", r.returncode == 0,
+          r.stdout[-500:] + r.stderr[-500:])
+    with open(os.path.join(out, "fig6_substep2_drift0.0005_euler", "u_mu5_s1", "in.part0")) as f:
         text = f.read()
-    check("the point's fix fiber/inertialess has scheme euler substep 2",
-          "fix             move all fiber/inertialess eta0 1.0 scheme euler substep 2\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6_substep2_euler.csv"))
+    check("the point's fix fiber/inertialess has scheme euler substep 2 drift 0.0005",
+          "fix             move all fiber/inertialess eta0 1.0 scheme euler substep 2 drift 0.0005\n" in text)
+    head, _ = read_csv(os.path.join(out, "fig6_substep2_drift0.0005_euler.csv"))
     check("the CSV header names the scheme", "time integration: fix fiber/inertialess scheme euler" in head,
           "\n".join(head))
-    r = study(["fig6", "--quick", "--substep", "2", "--drift", "5e-4", "--scheme", "euler"])
-    check("--drift with --scheme euler is refused (exit 2)", r.returncode == 2 and "--scheme euler" in r.stderr,
-          r.stderr[-300:])
 
 
 @test

@@ -11,7 +11,7 @@ A combination the docs allow must run cleanly on 1 and 2 ranks with the same
 trajectory (1e-10 of the box, as test_mpi) and finite output, and continue
 on 2 ranks from its restart and from that of the defaults (which holds the
 per-atom history of ab2, the scheme at construction); one they do not allow (ab2 with implicit hinges
-or normal forces, substep with ab2, drift without heun) must stop with the ERROR that names
+or normal forces, substep or drift with ab2) must stop with the ERROR that names
 the conflict, on every rank count. Never a signal, a hang or an ERROR after
 the run (e.g. at exit)."""
 import math
@@ -67,8 +67,8 @@ def expected_error(scene, scheme, stepping):
         return "does not damp the stiff implicit"
     if resolved == "ab2" and "substep" in stepping:
         return "substep needs scheme heun or euler"
-    if "drift" in stepping and resolved != "heun":
-        return "drift bounds the joint gaps a heun step leaves"
+    if "drift" in stepping and resolved == "ab2":
+        return "drift bounds the joint gaps a heun or euler step leaves"
     return None
 
 

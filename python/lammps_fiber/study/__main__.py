@@ -111,8 +111,6 @@ def main(argv=None):
         ap.error(f"--substep {a.substep:g}: give e-folds > 0")
     if a.drift is not None and not (a.drift > 0 and a.substep):
         ap.error(f"--drift {a.drift:g}: give a bound > 0, together with --substep (it takes steps again in sub-steps)")
-    if a.drift is not None and a.scheme == "euler":
-        ap.error("--drift bounds the joint gaps of heun steps: it cannot be used with --scheme euler")
     opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
                    drift=a.drift, scheme=a.scheme,
                    jobs=a.jobs, nice=a.nice, out=a.out, resume=a.resume, overwrite=a.overwrite,

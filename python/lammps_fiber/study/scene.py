@@ -77,8 +77,6 @@ class SuspensionScene:
             raise ValueError(f"drift {self.drift!r} is not allowed; give a bound > 0 together with substep, or None")
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme {self.scheme!r} is unknown; allowed: {', '.join(s for s in SCHEMES if s)} or None")
-        if self.drift is not None and self.scheme == "euler":
-            raise ValueError("drift bounds the joint gaps of heun steps; it cannot be used with scheme euler")
 
     @property
     def length(self):
