@@ -207,6 +207,12 @@ void FixFiberInertialess::init()
 
   const int idef = modify->find_fix_by_style("^deform");
   deform = idef >= 0 ? modify->fix[idef] : nullptr;
+  if (deform) fiber_check_deform_rates(lmp, this, deform);
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix fiber/inertialess moves the segments in the stages of run_style verlet; run_style respa "
+                      "does not call them: use run_style verlet");
+  if (!(update->dt > 0.0))
+    error->all(FLERR, fmt::format("Fix fiber/inertialess needs a timestep > 0 (it is {})", update->dt));
   joint = nullptr;
   for (int j = 0; j < modify->nfix; j++)
     if (strcmp(modify->fix[j]->style, "fiber/joint") == 0) {
@@ -535,14 +541,13 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
     // enough (speed_parts)
     if (substep_efolds > 0.0) {
       const double late = late_estimates(move);
-      const double drift_parts = drift_bound > 0.0 && drift_global > drift_bound
-          ? std::ceil(std::sqrt(drift_global / drift_bound)) : 1.0;
+      const double gap_parts = drift_bound > 0.0 && drift_global > drift_bound ? drift_parts(1.0) : 1.0;
       const double fast_parts = speed_parts(move);
-      if (late > substep_efolds || fast_parts > 1.0 || drift_parts > 1.0) {
+      if (late > substep_efolds || fast_parts > 1.0 || gap_parts > 1.0) {
         restore_start(0.0);
         const bool faster = late > substep_efolds || fast_parts > 1.0;
         if (faster) substep_late++;
-        substep(late, std::max(drift_parts, fast_parts), !faster);
+        substep(late, std::max(gap_parts, fast_parts), !faster);
       } else {
         whole_step = update->ntimestep;
         whole_efolds = efolds;
@@ -566,7 +571,7 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
       // the whole step left a joint open by more than the bound: again from
       // its start in ceil(sqrt(gap/d)) sub-steps, the gap falling as h^2
       restore_start(0.0);
-      substep(efolds, std::ceil(std::sqrt(drift_global / drift_bound)), true);
+      substep(efolds, drift_parts(1.0), true);
     }
     history_valid = ab2;
     history_dt = dtv;
@@ -789,6 +794,9 @@ void FixFiberInertialess::reset_dt()
 
 double FixFiberInertialess::compute_vector(int n)
 {
+  // thermo and dump check the index; the library interface (extract_fix) does not
+  if (n < 0 || n >= NOUTPUT)
+    error->all(FLERR, fmt::format("Fix {} {} has outputs 1-{}; {} is out of range", id, style, NOUTPUT, n + 1));
   if (max_stamp != update->ntimestep) {
     MPI_Allreduce(local_max, global_max, 2, MPI_DOUBLE, MPI_MAX, world);
     const FiberNumerics::SolveStats &st = solve.stats();

@@ -232,6 +232,7 @@ class FixFiberInertialess : public Fix {
   void set_box(double frac);
   void put_box(const double *b);
   void euler_step(double t_end);
+  double drift_parts(double parts) const;    // keyword drift: the parts to take a (sub-)step again in
   template <bool keep> void advance_euler();    // x += dt v, q advanced by dt w; keep: the start into start first
 
   void choose_scheme();

@@ -162,6 +162,22 @@ double FixFiberInertialess::speed_parts(double move) const
   return parts;
 }
 
+/* the parts a (sub-)step taken in 'parts' parts that left a joint open by
+   drift_global is taken again in for the keyword drift: ceil(sqrt(gap/d))
+   times as many, the gap falling as the square of the (sub-)step; a bound
+   that would need more than MAX_SUBSTEPS is out of reach */
+
+double FixFiberInertialess::drift_parts(double parts) const
+{
+  const double more = parts * std::ceil(std::sqrt(drift_global / drift_bound));
+  if (!(more <= MAX_SUBSTEPS))
+    error->all(FLERR, fmt::format("Fix fiber/inertialess: step {} left a joint open by {:.3g} half-lengths; the drift "
+                                  "bound {:g} would take more than {} sub-steps to reach (the gap falls as the square "
+                                  "of the sub-step): raise drift (5e-4 keeps the helix flocs' gaps below 1e-3) or "
+                                  "reduce the timestep", update->ntimestep, drift_global, drift_bound, MAX_SUBSTEPS));
+  return more;
+}
+
 /* the step in sub-steps; efolds: a |dh/dt| dt of the velocities at its
    start; min_parts: at least that many; for_drift: the whole step is taken
    again for the gap it left at its joints (keyword drift). t0 > 0: the rest
@@ -265,7 +281,7 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     // taken again (once) from its start, in ceil(sqrt(gap/d)) parts (as heun's below)
     if (scheme == EULER && drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
       restore_start(t);
-      planned = std::ceil(std::sqrt(drift_global / drift_bound)) * parts;
+      planned = drift_parts(parts);
       redone = retaking = true;
       continue;
     }
@@ -284,7 +300,7 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
       // ceil(sqrt(gap/d)) parts
       if (drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
         restore_start(t);
-        planned = std::ceil(std::sqrt(drift_global / drift_bound)) * parts;
+        planned = drift_parts(parts);
         redone = retaking = true;
         continue;
       }

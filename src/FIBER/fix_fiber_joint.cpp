@@ -9,6 +9,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "special.h"
 #include "fiber_hinge.h"
 #include "fiber_quaternion.h"
 #include "fmt/format.h"
@@ -140,6 +141,17 @@ void FixFiberJoint::init()
   if (force->newton_bond == 0)
     error->all(FLERR, "Fix fiber/joint needs newton_bond on (the bond direction i -> j gives the "
                       "order of the segments)");
+  // delete_atoms (bond yes) leaves the 1-2 lists of the partners of deleted
+  // segments as they were (this LAMMPS version does not rebuild them). The
+  // lists name both ends of every bond, so they hold twice the bonds; where
+  // they do not, they are built again, as special_bonds does
+  bigint n12 = 0;
+  for (int i = 0; i < atom->nlocal; i++) n12 += atom->nspecial[i][0];
+  MPI_Allreduce(MPI_IN_PLACE, &n12, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (n12 != 2 * atom->nbonds) {
+    Special special(lmp);
+    special.build();
+  }
   build_topology();
   fiber_tables();
 }
@@ -476,6 +488,9 @@ void FixFiberJoint::record_solve(double gap_before, double residual, double psi,
 
 double FixFiberJoint::compute_vector(int n)
 {
+  // thermo and dump check the index; the library interface (extract_fix) does not
+  if (n < 0 || n >= NOUTPUT)
+    error->all(FLERR, fmt::format("Fix {} {} has outputs 1-{}; {} is out of range", id, style, NOUTPUT, n + 1));
   if (diag_stamp != update->ntimestep) {
     double **quat = AtomVecFiberSeg::quat_of(atom), **rest = AtomVecFiberSeg::rest_of(atom);
     double sums[3] = {0.0, 0.0, 0.0}, gs[3];

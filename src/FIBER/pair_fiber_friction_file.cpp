@@ -76,6 +76,9 @@ Entry read_entry(LAMMPS *lmp, const std::string &file, const std::string &set)
     names.push_back(e.set);
     if (e.set == set) found = e;
   }
+  if (names.empty())    // a directory reads as an empty file
+    error->one(FLERR, "Pair fiber/friction potential file {} holds no sets (is it an empty file or a directory?); "
+                      "each line is: set law F a h_c mu_s mu_k", file);
   if (found.set.empty())
     error->one(FLERR, "Pair fiber/friction potential file {} has no set {}; its sets: {}", file, set,
                fmt::format("{}", fmt::join(names, ", ")));

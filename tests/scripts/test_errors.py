@@ -112,7 +112,20 @@ CASES += [
     ("drift without substep", None, "fix move all fiber/inertialess eta0 1 drift 5e-4\n",
      "drift takes a step again in sub-steps and needs the keyword substep"),
     ("drift without joints", None, PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme heun "
-     "substep 2 drift 5e-4\nrun 0\n", "needs scheme heun (this fix has heun) and a fix fiber/joint (there is none)"),
+     "substep 2 drift 5e-4\nrun 0\n", "needs scheme heun or euler (this fix has heun) and a fix fiber/joint (there is none)"),
+    # fix deform styles whose rate LAMMPS sets only at the end of a step (or never): the flow would lag or miss it
+    ("deform trate", None, "fix flow all deform 1 x trate 0.1 remap v\n" + FIX + "run 1\n",
+     "fix flow deform has x trate, whose rate it sets at the end of each step only"),
+    ("deform volume", None, "fix flow all deform 1 x erate 0.5 y volume z volume remap v\n" + FIX + "run 1\n",
+     "fix flow deform has y volume, whose rate it sets at the end of each step only (volume: never)"),
+    ("deform wiggle", None, "fix flow all deform 1 xz wiggle 0.5 10 remap v\n" + FIX + "run 1\n", "has xz wiggle"),
+    ("deform variable", None, "variable d equal 0\nvariable r equal 0\nfix flow all deform 1 x variable v_d v_r remap v\n"
+     + FIX + "run 1\n", "has x variable"),
+    ("deform trate before a scaled law", None, PAIR + "pair_coeff * * scaled 900 20\nfix flow all deform 1 x trate 0.1 "
+     "remap v\n" + FIX + "run 1\n", "has x trate"),
+    ("run_style respa", None, "run_style respa 2 2\n" + FIX + "run 1\n", "run_style respa does not call them"),
+    ("timestep 0", None, "timestep 0\n" + FIX + "run 1\n", "needs a timestep > 0 (it is 0)"),
+    ("negative timestep", None, "timestep -0.001\n" + FIX + "run 1\n", "needs a timestep > 0 (it is -0.001)"),
 ]
 
 WRONG_STYLE = [
@@ -142,8 +155,10 @@ JHEAD = "units lj\natom_style fiberseg\nbond_style zero\nread_data {data}\nbond_
 EULER = "fix move all fiber/inertialess eta0 1.0 scheme euler\n"
 JOINT_CASES = [
     ("joint without integrator", "fix j all fiber/joint kappa 1\nrun 0\n", "needs fix fiber/inertialess"),
-    ("drift with euler", PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme euler substep 2 "
-     "drift 5e-4\nfix j all fiber/joint kappa 1\nrun 0\n", "needs scheme heun (this fix has euler)"),
+    # a bound the sub-steps cannot reach: a straight fiber released towards a bent shape at a large step
+    ("drift out of reach", PAIR + "pair_coeff * * 1 20 5\nfix move all fiber/inertialess eta0 1 scheme euler substep 2 "
+     "drift 1e-20\nfix j all fiber/joint kappa 50 shape 0.6 0\ntimestep 0.01\nrun 5\n",
+     "the drift bound 1e-20 would take more than 1000 sub-steps to reach"),
     ("implicit hinges with ab2", "fix move all fiber/inertialess eta0 1 scheme ab2\nfix j all fiber/joint kappa 1\nrun 0\n",
      "hinges implicit needs fix fiber/inertialess scheme heun or euler"),
     ("no stiffness", EULER + "fix j all fiber/joint twist 0.5\n", "needs a stiffness: seff, kappa, ei or rigid"),
@@ -222,6 +237,16 @@ def main():
     ]
     for name, data, expected in topo:
         expect_error(res, name, JHEAD.format(data=data) + run, expected, d)
+    # delete_atoms (bond yes) leaves the 1-2 lists of the deleted segments' partners as they were: fix
+    # fiber/joint builds them again, so a fiber without its last segment is a shorter fiber, and one
+    # without a middle segment is in two pieces (said as such, not as a bond that points the wrong way)
+    three = chain_data(d, [1, 1, 1], [(1, 2), (2, 3)], name="d8")
+    rc, log = run_lmp(JHEAD.format(data=three) + run + "group last id 3\ndelete_atoms group last bond yes\nrun 0\n", d)
+    res.check(rc == 0 and log.count("Loop time") == 2, "delete_atoms of a fiber's last segment: a shorter fiber",
+              log[-800:])
+    four = chain_data(d, [1, 1, 1, 1], [(1, 2), (2, 3), (3, 4)], name="d9")
+    expect_error(res, "delete_atoms of a fiber's middle segment", JHEAD.format(data=four) + run +
+                 "group mid id 2\ndelete_atoms group mid bond yes\nrun 0\n", "fiber 1 has 3 segments but only", d)
     expect_error(res, "newton bond off", JHEAD.format(data=good).replace("bond_style zero", "newton on off\nbond_style zero")
                  + run, "needs newton_bond on", d)
     # each fiber is solved by the rank of its middle segment: one rank needs
@@ -250,6 +275,7 @@ def main():
     for name, coeff, expected in [
             ("unknown set", "file switzer2003.fiber paper",
              "has no set paper; its sets: switzer2003, switzer2003_frictionless"),
+            ("a directory as the file", "file " + d + " paper", "holds no sets (is it an empty file or a directory?)"),
             ("missing file", "file none.fiber switzer2003", "cannot open pair fiber/friction potential file none.fiber"),
             ("file without set", "file switzer2003.fiber", "'file' takes a file, a set name"),
             ("unknown keyword after the set", "file switzer2003.fiber switzer2003 mu 3", "keyword mu is unknown"),
