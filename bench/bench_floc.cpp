@@ -25,8 +25,9 @@
 //      drift 5e-4), per dt gdot: eta_sp at the same 64 instants of strain
 //      0..2.048 against dt gdot 0.00025, the sticking contacts, the
 //      sub-stepped steps and the cost per strain unit, and eta_sp of the
-//      first solve (the same state at every dt); the helix floc also with
-//      mu_k = mu_s;
+//      first solve (the same state at every dt); and with scheme euler
+//      (substep 2; drift is heun's), one velocity solve per step instead of
+//      heun's two, first order; the helix floc also with mu_k = mu_s;
 //   1f. (alone: bench_floc active_set) how the active set of algorithm A
 //      (MODEL.md 7.5) moves from one step's first solve to the next: the
 //      helix floc of part 1 at strain 10, the dense floc of 1c and the Fig. 7
@@ -240,10 +241,11 @@ struct StepRun {
   double seconds = 0, substepped = 0, steps = 0;
 };
 
-StepRun timestep_run(const std::string &data, const std::string &coeff, double dt, double moved, MPI_Comm comm)
+StepRun timestep_run(const std::string &data, const std::string &coeff, double dt, double moved, bool euler,
+                     MPI_Comm comm)
 {
   Instance L(comm);
-  L.cmds(scene(data, " substep 2 drift 5e-4"));
+  L.cmds(scene(data, euler ? " scheme euler substep 2" : " substep 2 drift 5e-4"));
   if (!coeff.empty()) L.cmd("pair_coeff * * " + coeff);
   L.cmd("timestep " + std::to_string(dt));
   // each atom by its own random vector (a translation of all of them alike
@@ -274,15 +276,18 @@ void timestep_table(const char *name, const std::string &data, const std::string
 {
   struct Variant {
     double dt, moved;
+    bool euler;
   };
-  const Variant variants[] = {{0.00025, 0.0}, {0.0005, 0.0}, {0.001, 0.0}, {0.002, 0.0}, {0.004, 0.0},
-                              {0.004, 1e-14}, {0.004, 1e-8}, {0.008, 0.0}, {0.016, 0.0}};
+  const Variant variants[] = {{0.00025, 0.0, false}, {0.0005, 0.0, false}, {0.001, 0.0, false}, {0.002, 0.0, false},
+                              {0.004, 0.0, false},   {0.004, 1e-14, false}, {0.004, 1e-8, false}, {0.008, 0.0, false},
+                              {0.016, 0.0, false},   {0.001, 0.0, true},    {0.002, 0.0, true},   {0.004, 0.0, true},
+                              {0.008, 0.0, true}};
   std::vector<StepRun> runs;
-  for (const Variant &v : variants) runs.push_back(timestep_run(data, coeff, v.dt, v.moved, comm));
+  for (const Variant &v : variants) runs.push_back(timestep_run(data, coeff, v.dt, v.moved, v.euler, comm));
   const StepRun &ref = runs[0];
   double ref_mean = 0;
   for (double e : ref.eta) ref_mean += e / SAMPLES;
-  std::printf("# 1e. %s, substep 2 drift 5e-4: eta_sp at %d instants of strain 0..%.3f from one state against dt "
+  std::printf("# 1e. %s, substep 2 drift 5e-4 (scheme euler: substep 2): eta_sp at %d instants of strain 0..%.3f from one state against dt "
               "gdot 0.00025 (mean %.6g)\n| dt gdot | eta_sp of the first solve (sliding contacts) | mean eta_sp | rel. "
               "error of the mean | largest rel. error of eta_sp | largest error of the sticking count | sub-stepped "
               "steps | s per strain unit | strain 1500 min |\n|---|---|---|---|---|---|---|---|---|\n",
@@ -297,7 +302,8 @@ void timestep_table(const char *name, const std::string &data, const std::string
     }
     const double per_strain = r.seconds / (SAMPLES * EVERY);
     const std::string moved =
-        variants[v].moved > 0.0 ? fmt::format(", positions moved at random by {:g}", variants[v].moved) : "";
+        (variants[v].euler ? std::string(", scheme euler") : std::string()) +
+        (variants[v].moved > 0.0 ? fmt::format(", positions moved at random by {:g}", variants[v].moved) : "");
     std::printf("| %g%s | %.6g (%.0f) | %.6g | %.1e | %.1e | %.0f | %.0f of %.0f | %.2f | %.0f |\n", variants[v].dt,
                 moved.c_str(), r.eta0, r.sliding0, mean, std::fabs(mean - ref_mean) / ref_mean,
                 worst, stick, r.substepped, r.steps, per_strain, 1500.0 * per_strain / 60.0);
