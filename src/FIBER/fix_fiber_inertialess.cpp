@@ -597,17 +597,6 @@ void FixFiberInertialess::initial_integrate(int /*vflag*/)
   check_reneighbor();
 }
 
-/* ----------------------------------------------------------------------
-   The segments now stand at the new time, but fix deform moves the box only
-   at the end of the step, so remaps, ghost images, joints and contacts would
-   see a box one step old: periodic images across a sheared boundary would be
-   off by gdot L_z dt (0.4 at L_z = 40, dt gdot = 0.01, far more than a fiber
-   radius). fix deform sets the box from the step number (idempotent), so
-   setting it here already makes box and positions agree for the whole step;
-   its own end_of_step then finds the box where it is. (fix nh likewise
-   changes the box inside initial_integrate.)
-------------------------------------------------------------------------- */
-
 /* x += dt v, q <- exp(dt w/2) q for the owned atoms of the group: an euler
    (sub-)step, heun's predictor; keep: their start (x, v, omega, quat) into
    start first, which restore_start takes them again from */
@@ -638,6 +627,17 @@ template <bool keep> void FixFiberInertialess::advance_euler()
 }
 template void FixFiberInertialess::advance_euler<false>();
 template void FixFiberInertialess::advance_euler<true>();
+
+/* ----------------------------------------------------------------------
+   The segments now stand at the new time, but fix deform moves the box only
+   at the end of the step, so remaps, ghost images, joints and contacts would
+   see a box one step old: periodic images across a sheared boundary would be
+   off by gdot L_z dt (0.4 at L_z = 40, dt gdot = 0.01, far more than a fiber
+   radius). fix deform sets the box from the step number (idempotent), so
+   setting it here already makes box and positions agree for the whole step;
+   its own end_of_step then finds the box where it is. (fix nh likewise
+   changes the box inside initial_integrate.)
+------------------------------------------------------------------------- */
 
 /* ----------------------------------------------------------------------
    Heun (explicit trapezoidal) step on the Lie group (a whole step, or a

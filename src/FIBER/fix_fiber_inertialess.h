@@ -122,9 +122,9 @@ class FixFiberInertialess : public Fix {
   double local_max[2], global_max[2];    // max |v - U|, max |omega|
   // the contact figures of the last solve over the ranks (each solves its
   // clusters): sums (sticking, sliding, clusters, implicit normals,
-  // factorisations, CG iterations, and the last two over the step's solves) and maxima (passes, residual, largest
-  // cluster, gap change, gap e-folds, contact rows, factor entries, factor
-  // multiply-adds)
+  // factorisations, CG iterations, and the last two over the step's
+  // solves) and maxima (passes, residual, largest cluster, gap change, gap
+  // e-folds, contact rows, factor entries, factor multiply-adds)
   double contact_sum[8], contact_max[8];
   // this rank's count over the velocity solves of the current step (from its
   // start in initial_integrate, or the run's set-up): solves, factorisations,

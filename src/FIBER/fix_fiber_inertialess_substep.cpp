@@ -277,14 +277,6 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
     if (scheme == HEUN) heun_step(t_end);
     else euler_step(t_end);
     defer_speed = false;
-    // an euler sub-step that left a joint open by more than the bound is
-    // taken again (once) from its start, in ceil(sqrt(gap/d)) parts (as heun's below)
-    if (scheme == EULER && drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
-      restore_start(t);
-      planned = drift_parts(parts);
-      redone = retaking = true;
-      continue;
-    }
     if (scheme == HEUN) {
       const double late = late_estimates(move);
       if ((relaxed && late > substep_efolds) || move > bound) {
@@ -295,15 +287,15 @@ void FixFiberInertialess::substep(double efolds, double min_parts, bool for_drif
         retaking = true;
         continue;
       }
-      // a sub-step that left a joint open by more than the bound is taken
-      // again (once) from its start, which heun_step kept, in
-      // ceil(sqrt(gap/d)) parts
-      if (drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
-        restore_start(t);
-        planned = drift_parts(parts);
-        redone = retaking = true;
-        continue;
-      }
+    }
+    // a sub-step that left a joint open by more than the bound (heun:
+    // late_estimates measured it, euler: euler_step) is taken again (once)
+    // from its start, which the step kept, in ceil(sqrt(gap/d)) parts
+    if (drift_bound > 0.0 && drift_global > drift_bound && !retaking) {
+      restore_start(t);
+      planned = drift_parts(parts);
+      redone = retaking = true;
+      continue;
     }
     // the step's last heun sub-step is judged by the solve at the step's
     // end: if that moves a segment more than a quarter of the ghost cutoff

@@ -54,6 +54,18 @@ def write_rods(path, n, box, radius, halflen, seed):
                     % ((k + 1, k + 1, radius, halflen) + tuple(q) + tuple(x)))
 
 
+def read_dump(path):
+    """The last snapshot of a dump custom file with the atom ID first: {id: [the other columns]}."""
+    rows = {}
+    with open(path) as f:
+        lines = f.read().split("ITEM: TIMESTEP")[-1].splitlines()
+    start = [i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")][0]
+    for l in lines[start + 1:]:
+        v = l.split()
+        rows[int(v[0])] = [float(c) for c in v[1:]]
+    return rows
+
+
 class Results:
     def __init__(self):
         self.passed = 0

@@ -20,7 +20,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fibertest import Results, run_lmp  # noqa: E402
+from fibertest import Results, read_dump, run_lmp  # noqa: E402
 
 SCENE = """
 units lj
@@ -70,17 +70,6 @@ def expected_error(scene, scheme, stepping):
     if "drift" in stepping and resolved == "ab2":
         return "drift bounds the joint gaps a heun or euler step leaves"
     return None
-
-
-def read_dump(path):
-    rows = {}
-    with open(path) as f:
-        lines = f.read().splitlines()
-    start = [i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")][0]
-    for l in lines[start + 1:]:
-        v = l.split()
-        rows[int(v[0])] = [float(c) for c in v[1:]]
-    return rows
 
 
 def thermo_finite(log):

@@ -7,7 +7,7 @@ import os
 import subprocess
 import sys
 
-from fibertest import Results, run_lmp, write_rods
+from fibertest import Results, read_dump, run_lmp, write_rods
 
 SCRIPT = """
 units lj
@@ -203,17 +203,6 @@ def write_two_rods(path, dx):
         f.write("FIBER test: two rods\n\n2 atoms\n1 atom types\n\n0 30 xlo xhi\n0 30 ylo yhi\n0 30 zlo zhi\n"
                 "0 0 0 xy xz yz\n\nAtoms # fiberseg\n\n")
         f.write("1 1 1 0.1 1 %s %r 15 14.925\n2 2 1 0.1 1 %s 15 15 15.075\n" % (q, 15.0 + dx, q))
-
-
-def read_dump(path):
-    rows = {}
-    with open(path) as f:
-        lines = f.read().split("ITEM: TIMESTEP")[-1].splitlines()
-    start = [i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")][0]
-    for l in lines[start + 1:]:
-        v = l.split()
-        rows[int(v[0])] = [float(c) for c in v[1:]]
-    return rows
 
 
 def read_stress(path):
