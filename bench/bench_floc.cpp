@@ -13,12 +13,14 @@
 //      nL^3 20, mu_s 20) at strain 1500, one cluster of ~780 of its 800
 //      segments with ~500 sticking contacts (bench/data, written from the
 //      study's restart), substep 2: the cost per step there;
-//   1d. the same dense floc solved with kept factors (fix fiber/inertialess
+//   1d. (alone: bench_floc reuse) the same dense floc solved with kept factors (fix fiber/inertialess
 //      reuse_factor): per tolerance, the cost per step, the factorisations
 //      and conjugate-gradient iterations, and eta_sp and the sticking
 //      contacts against the direct solve over the same steps, beside the
 //      direct solve from positions moved by 1e-14 (what round-off does to
-//      this chaotic floc over those steps);
+//      this chaotic floc over those steps) and from each atom moved at
+//      random by 1e-8 (what a small perturbation does); and the same for a
+//      Fig. 6 helix floc at mu_s 20 (bench/data) with its study's options;
 //   1e. (alone: bench_floc timestep) the time step of a floc, accuracy
 //      against cost: the dense floc of 1c and the helix floc of part 1 at
 //      strain 10, each from one state with the studies' options (substep 2
@@ -167,11 +169,15 @@ struct ReuseRun {
   double seconds = 0, factorisations = 0, iterations = 0;
 };
 
-ReuseRun reuse_run(const std::string &reuse, bool moved, int steps, MPI_Comm comm)
+ReuseRun reuse_run(const std::string &data, const std::string &options, const std::string &reuse, bool moved,
+                   double jitter, int steps, MPI_Comm comm)
 {
   Instance L(comm);
-  L.cmds(scene(std::string(FIBER_BENCH_DATA) + "/floc_theta0.6.data", " substep 2 reuse_factor " + reuse));
+  L.cmds(scene(std::string(FIBER_BENCH_DATA) + "/" + data, " " + options + " reuse_factor " + reuse));
   if (moved) L.cmd("displace_atoms all move 1e-14 0 0 units box");
+  // each atom by its own random vector (part 1e): how far the floc's own
+  // sensitivity to a small perturbation takes eta_sp over the same steps
+  if (jitter > 0.0) L.cmd(fmt::format("displace_atoms all random {0} {0} {0} 4867 units box", jitter));
   probe_eta_and_sticking(L);
   L.cmd("fix solves all ave/time 1 10 10 f_move[19] f_move[20]");
   L.cmd("fix snap all ave/time 10 1 10 v_eta v_stick");
@@ -192,27 +198,36 @@ ReuseRun reuse_run(const std::string &reuse, bool moved, int steps, MPI_Comm com
   return r;
 }
 
-void reuse_table(int steps, int repeats, MPI_Comm comm)
+void reuse_table(const char *name, const std::string &data, const std::string &options, int steps, int repeats,
+                 MPI_Comm comm)
 {
   struct Variant {
     const char *name, *reuse;
     bool moved;
+    double jitter;
   };
-  const Variant variants[] = {{"no (direct)", "no", false}, {"no, positions moved by 1e-14", "no", true},
-                              {"1e-8", "1e-8", false},       {"1e-10", "1e-10", false},
-                              {"1e-12 (default)", "1e-12", false}, {"1e-14", "1e-14", false}};
+  const Variant variants[] = {{"no (direct)", "no", false, 0.0},
+                              {"no, positions moved by 1e-14", "no", true, 0.0},
+                              {"no, each atom moved at random by up to 1e-8", "no", false, 1e-8},
+                              {"1e-4", "1e-4", false, 0.0},
+                              {"1e-6", "1e-6", false, 0.0},
+                              {"1e-8", "1e-8", false, 0.0},
+                              {"1e-10", "1e-10", false, 0.0},
+                              {"1e-12 (default)", "1e-12", false, 0.0},
+                              {"1e-14", "1e-14", false, 0.0}};
+  const int deflt = 7;
   const int nv = sizeof(variants) / sizeof(variants[0]);
   std::vector<ReuseRun> best(nv);
   for (int rep = 0; rep < repeats; rep++)    // interleaved, the fastest of each kept
     for (int v = 0; v < nv; v++) {
-      ReuseRun r = reuse_run(variants[v].reuse, variants[v].moved, steps, comm);
+      ReuseRun r = reuse_run(data, options, variants[v].reuse, variants[v].moved, variants[v].jitter, steps, comm);
       if (rep == 0 || r.seconds < best[v].seconds) best[v] = r;
     }
-  std::printf("# 1d. the dense floc of 1c solved on kept factors: %d steps, substep 2, fastest of %d interleaved runs; "
+  std::printf("# 1d. %s solved on kept factors: %d steps, %s, fastest of %d interleaved runs; "
               "errors against the direct solve over the same steps (eta_sp and sticking contacts every 10 steps)\n"
               "| reuse_factor | step ms | factorisations per solve | CG iterations per solve | eta_sp at the end | "
               "rel. error of eta_sp at the end | largest rel. error of eta_sp | largest error of the sticking count |\n"
-              "|---|---|---|---|---|---|---|---|\n", steps, repeats);
+              "|---|---|---|---|---|---|---|---|\n", name, steps, options.c_str(), repeats);
   const ReuseRun &ref = best[0];
   for (int v = 0; v < nv; v++) {
     const ReuseRun &r = best[v];
@@ -226,7 +241,16 @@ void reuse_table(int steps, int repeats, MPI_Comm comm)
     std::printf("| %s | %.2f | %.3f | %.2f | %.10g | %.1e | %.1e | %.0f |\n", variants[v].name, 1e3 * r.seconds / steps,
                 r.factorisations, r.iterations, r.eta.back(), end, worst, stick);
   }
-  std::printf("direct over reuse_factor 1e-12: %.2fx per step\n\n", best[0].seconds / best[4].seconds);
+  std::printf("direct over reuse_factor 1e-12: %.2fx per step\n\n", best[0].seconds / best[deflt].seconds);
+}
+
+// part 1d on the two settled flocs of the studies that iterate on kept
+// factors (a growing floc's factor is cheap: it never iterates)
+void reuse_tables(int steps, int repeats, MPI_Comm comm)
+{
+  reuse_table("the dense floc of 1c", "floc_theta0.6.data", "substep 2", steps, repeats, comm);
+  reuse_table("the Fig. 6 helix floc at mu_s 20, strain 1200 of a study run (765 segments in its cluster)",
+              "floc_helix_chatter.data.gz", "substep 2 drift 5e-4", steps, repeats, comm);
 }
 
 // part 1e: a floc from the data file 'data' at the time step dt (its
@@ -390,7 +414,7 @@ int main(int argc, char **argv)
   MPI_Comm_size(MPI_COMM_WORLD, &nprocs);
   const bool quick = argc > 1 && std::strcmp(argv[1], "quick") == 0;
   if (argc > 1 && std::strcmp(argv[1], "reuse") == 0) {    // part 1d alone
-    if (me == 0) reuse_table(200, 3, MPI_COMM_SELF);
+    if (me == 0) reuse_tables(200, 3, MPI_COMM_SELF);
     MPI_Finalize();
     return 0;
   }
@@ -468,7 +492,7 @@ int main(int argc, char **argv)
       print(b);
       std::printf("strain 1500 at this cost: %.1f min\n\n", 1500.0 / DT * b.step / 60.0);
     }
-    reuse_table(quick ? 20 : 200, quick ? 1 : 3, self);
+    reuse_tables(quick ? 20 : 200, quick ? 1 : 3, self);
   }
 
   // 2. rank 0 alone against all ranks

@@ -157,6 +157,26 @@ def test_scheme_euler_reaches_the_input_and_the_header():
 
 
 @test
+def test_reuse_factor_reaches_the_input_and_the_header():
+    out = os.path.join(TMP, "reuse")
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
+               "--reuse-factor", "1e-4", "--out", out])
+    check("a study with --substep 2 --reuse-factor 1e-4 runs (exit 0)", r.returncode == 0,
+          r.stdout[-500:] + r.stderr[-500:])
+    with open(os.path.join(out, "fig6_substep2_reuse0.0001", "u_mu5_s1", "in.part0")) as f:
+        text = f.read()
+    check("the point's fix fiber/inertialess has substep 2 reuse_factor 0.0001",
+          "fix             move all fiber/inertialess eta0 1.0 substep 2 reuse_factor 0.0001\n" in text)
+    head, _ = read_csv(os.path.join(out, "fig6_substep2_reuse0.0001.csv"))
+    check("the CSV header names the tolerance", "kept factorisations: fix fiber/inertialess reuse_factor 0.0001" in head,
+          "\n".join(head))
+    for bad in ("0", "1", "-1e-4"):
+        r = study(["fig6", "--quick", "--reuse-factor", bad])
+        check(f"--reuse-factor {bad} is refused (exit 2)", r.returncode == 2 and "--reuse-factor" in r.stderr,
+              r.stderr[-300:])
+
+
+@test
 def test_a_figure_finds_the_other_sub_step_setting_beside_it():
     out = os.path.join(TMP, "variants")
     cols = ["theta_eq", "eta_sp"]

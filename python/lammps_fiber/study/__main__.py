@@ -67,6 +67,11 @@ def _parser():
                     help="time integration of the suspensions (fix fiber/inertialess scheme; default heun, "
                          "two velocity solves per step); euler takes one per step, first order (bench/README.md "
                          "measures what it costs in accuracy); writes FIG..._euler.*")
+    ap.add_argument("--reuse-factor", dest="reuse_factor", type=float, metavar="TOL",
+                    help="relative residual of the solves of large friction clusters on kept factorisations "
+                         "(fix fiber/inertialess reuse_factor; default that fix's 1e-12); looser tolerances make "
+                         "the settled flocs cheaper (bench/README.md measures what they cost in accuracy); "
+                         "writes FIG..._reuseTOL.*")
     ap.add_argument("--window-from", dest="window_from", type=float,
                     help="averaging window starts at this fraction of the strain at the earliest "
                          "(default 1/3, --quick 1/2; later if the steady state starts later)")
@@ -109,10 +114,12 @@ def main(argv=None):
     study = get_study(a.fig)
     if a.substep is not None and not a.substep > 0:
         ap.error(f"--substep {a.substep:g}: give e-folds > 0")
+    if a.reuse_factor is not None and not 0.0 < a.reuse_factor < 1.0:
+        ap.error(f"--reuse-factor {a.reuse_factor:g}: give a relative residual in (0, 1)")
     if a.drift is not None and not (a.drift > 0 and a.substep):
         ap.error(f"--drift {a.drift:g}: give a bound > 0, together with --substep (it takes steps again in sub-steps)")
     opts = Options(quick=a.quick, strain=a.strain, seeds=a.seeds, dt=a.dt, friction=a.friction, substep=a.substep,
-                   drift=a.drift, scheme=a.scheme,
+                   drift=a.drift, scheme=a.scheme, reuse_factor=a.reuse_factor,
                    jobs=a.jobs, nice=a.nice, out=a.out, resume=a.resume, overwrite=a.overwrite,
                    exe=os.path.abspath(exe) if exe else None, only=a.only,
                    window_from=a.window_from, checkpoint=a.checkpoint, plot=not a.no_plot,

@@ -32,6 +32,7 @@ class Options:
     substep: float = None         # fix fiber/inertialess substep; None: whole steps
     drift: float = None           # fix fiber/inertialess drift (with substep); None: no bound
     scheme: str = None            # fix fiber/inertialess scheme; None: its default (heun)
+    reuse_factor: float = None    # fix fiber/inertialess reuse_factor; None: its default (1e-12)
     jobs: int = 1
     nice: int = None              # niceness of the workers (and their autogroups); None: unchanged
     out: str = None
@@ -102,7 +103,8 @@ class Study:
         """Output name: FIG, with _friction_gap for friction out to the gap
         cutoff, _substep<E> for sub-steps (--substep E), _drift<D> for
         their joint-drift bound (--drift D), _euler for scheme euler
-        (--scheme euler) and _dt<DT> for a time step
+        (--scheme euler), _reuse<TOL> for the tolerance of the solves on kept
+        factorisations (--reuse-factor TOL) and _dt<DT> for a time step
         other than the study's default (--dt DT): each variant has its own
         points, CSV and figure beside the others."""
         default_dt = self.dt(replace(opts, dt=None))
@@ -110,6 +112,7 @@ class Study:
                 + (f"_substep{opts.substep:g}" if opts.substep else "")
                 + (f"_drift{opts.drift:g}" if opts.drift else "")
                 + (f"_{opts.scheme}" if opts.scheme and opts.scheme != "heun" else "")
+                + (f"_reuse{opts.reuse_factor:g}" if opts.reuse_factor is not None else "")
                 + (f"_dt{opts.dt:g}" if opts.dt is not None and opts.dt != default_dt else ""))
 
     def checkpoint(self, opts, strain=None):
@@ -123,7 +126,7 @@ class Study:
         com: strain between samples of the fiber centres (default 1, quick 0.5);
         cost_limit: see strain()."""
         sc = SuspensionScene(friction=opts.friction, substep=opts.substep, drift=opts.drift,
-                             scheme=opts.scheme, **scene)
+                             scheme=opts.scheme, reuse_factor=opts.reuse_factor, **scene)
         if com is None:
             com = 0.5 if opts.quick else 1.0
         params = dict(params)

@@ -342,6 +342,8 @@ def run_study(study, opts, progress=None):
              f"sub-steps: {f'fix fiber/inertialess substep {opts.substep:g}' if opts.substep else 'none (whole steps)'}"
              f"{f' drift {opts.drift:g} (jointed fibers)' if opts.drift else ''}",
              f"time integration: fix fiber/inertialess scheme {opts.scheme or 'heun'}",
+             f"kept factorisations: fix fiber/inertialess reuse_factor {opts.reuse_factor:g}"
+             if opts.reuse_factor is not None else "kept factorisations: fix fiber/inertialess reuse_factor 1e-12 (its default)",
              CONTACTS, ERRORS,
              f"LAMMPS loop time per strain unit: {min(cost):.3g} - {max(cost):.3g} s "
              f"(this machine)"]

@@ -89,6 +89,9 @@ def sub_step_variants(png_path, name):
         dt = re.search(r"_dt([0-9.e+-]+)$", tag)    # another time step (--dt): say which
         if re.search(r"_euler(_|$)", tag):    # scheme euler (--scheme)
             label += ", scheme euler"
+        reuse = re.search(r"_reuse([0-9.e+-]+)(_|$)", tag)    # --reuse-factor
+        if reuse:
+            label += f", reuse_factor {reuse.group(1)}"
         if dt:
             label += f", dt gdot {dt.group(1)}"
         found.append((label, _numbers(rows)))

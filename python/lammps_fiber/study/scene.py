@@ -60,6 +60,7 @@ class SuspensionScene:
     substep: float = None        # fix fiber/inertialess substep (e-folds); None: whole steps
     drift: float = None          # fix fiber/inertialess drift (with substep); None: no bound
     scheme: str = None           # fix fiber/inertialess scheme (heun, euler); None: the fix's default (heun here)
+    reuse_factor: float = None   # fix fiber/inertialess reuse_factor (0 < tol < 1); None: the fix's default
     snapshots: bool = False      # dump the segments (render recipe) at every checkpoint
     kind: str = field(default="suspension", init=False)
 
@@ -77,6 +78,8 @@ class SuspensionScene:
             raise ValueError(f"drift {self.drift!r} is not allowed; give a bound > 0 together with substep, or None")
         if self.scheme not in SCHEMES:
             raise ValueError(f"scheme {self.scheme!r} is unknown; allowed: {', '.join(s for s in SCHEMES if s)} or None")
+        if self.reuse_factor is not None and not 0.0 < self.reuse_factor < 1.0:
+            raise ValueError(f"reuse_factor {self.reuse_factor!r} is not allowed; give a relative residual in (0, 1) or None")
 
     @property
     def length(self):
@@ -133,7 +136,8 @@ class SuspensionScene:
                   "fix             move all fiber/inertialess eta0 1.0"
                   + (f" scheme {self.scheme}" if self.scheme else "")
                   + (f" substep {self.substep:g}" if self.substep else "")
-                  + (f" drift {self.drift:g}" if self.drift and self.nseg > 1 else "")]
+                  + (f" drift {self.drift:g}" if self.drift and self.nseg > 1 else "")
+                  + (f" reuse_factor {self.reuse_factor:g}" if self.reuse_factor is not None else "")]
         if self.nseg > 1:
             lines.append(f"fix             joint all fiber/joint seff {self.seff:g}")
             dtheta, jgap = "f_joint[1]", "f_joint[3]"
@@ -180,7 +184,8 @@ class SuspensionScene:
                 f"friction {self.friction}, seed {self.seed}"
                 + (f", scheme {self.scheme}" if self.scheme else "")
                 + (f", substep {self.substep:g}" if self.substep else "")
-                + (f", drift {self.drift:g}" if self.drift and self.nseg > 1 else ""))
+                + (f", drift {self.drift:g}" if self.drift and self.nseg > 1 else "")
+                + (f", reuse_factor {self.reuse_factor:g}" if self.reuse_factor is not None else ""))
 
     def to_dict(self):
         d = asdict(self)
