@@ -174,6 +174,19 @@ def test_reuse_factor_reaches_the_input_and_the_header():
         r = study(["fig6", "--quick", "--reuse-factor", bad])
         check(f"--reuse-factor {bad} is refused (exit 2)", r.returncode == 2 and "--reuse-factor" in r.stderr,
               r.stderr[-300:])
+    from lammps_fiber.study import fig6
+    from lammps_fiber.study.base import Options
+    got = fig6.STUDY.tag(Options(substep=2.0, drift=5e-4, scheme="euler", reuse_factor=1e-6, dt=0.008))
+    check("the tolerance has its own tag, before the time step's",
+          got == "fig6_substep2_drift0.0005_euler_reuse1e-06_dt0.008", got)
+    cols = ["mu_s", "eta_sp"]
+    write_csv(os.path.join(out, "fig5_substep2.csv"), cols, [{"mu_s": 20.0, "eta_sp": 1.5}],
+              ["sub-steps: fix fiber/inertialess substep 2"])
+    write_csv(os.path.join(out, "fig5_substep2_reuse0.0001.csv"), cols, [{"mu_s": 20.0, "eta_sp": 1.6}],
+              ["sub-steps: fix fiber/inertialess substep 2"])
+    a = sub_step_variants(os.path.join(out, "fig5_substep2.png"), "fig5")
+    check("the default tolerance's figure labels the other tolerance's table with it",
+          a == [("substep 2, reuse_factor 0.0001", [{"mu_s": 20.0, "eta_sp": 1.6}])], repr(a))
 
 
 @test
