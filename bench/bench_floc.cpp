@@ -215,8 +215,9 @@ void reuse_table(const char *name, const std::string &data, const std::string &o
                               {"1e-10", "1e-10", false, 0.0},
                               {"1e-12 (default)", "1e-12", false, 0.0},
                               {"1e-14", "1e-14", false, 0.0}};
-  const int deflt = 7;
   const int nv = sizeof(variants) / sizeof(variants[0]);
+  int deflt = 0;    // the row of the default tolerance, for the ratio at the end
+  while (deflt < nv && std::strcmp(variants[deflt].reuse, "1e-12") != 0) deflt++;
   std::vector<ReuseRun> best(nv);
   for (int rep = 0; rep < repeats; rep++)    // interleaved, the fastest of each kept
     for (int v = 0; v < nv; v++) {

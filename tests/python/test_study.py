@@ -97,17 +97,24 @@ def test_resume_continues_an_interrupted_study():
     check("eta_sp of the resumed study equals the uninterrupted one", ea == eb, f"{ea} {eb}")
 
 
+def run_variant(name, args, tag, keywords):
+    """Fig. 6's point u_mu5 at strain 2 with the options args, into TMP/name:
+    checks that it runs and that its fix fiber/inertialess line ends in
+    keywords; returns the output directory and the header of TAG.csv."""
+    out = os.path.join(TMP, name)
+    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", *args, "--out", out])
+    check(f"a study with {' '.join(args)} runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
+    with open(os.path.join(out, tag, "u_mu5_s1", "in.part0")) as f:
+        text = f.read()
+    check(f"the point's fix fiber/inertialess has {keywords}",
+          f"fix             move all fiber/inertialess eta0 1.0 {keywords}\n" in text)
+    head, _ = read_csv(os.path.join(out, tag + ".csv"))
+    return out, head
+
+
 @test
 def test_substep_reaches_the_input_and_the_header():
-    out = os.path.join(TMP, "substep")
-    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
-               "--out", out])
-    check("a study with --substep 2 runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6_substep2", "u_mu5_s1", "in.part0")) as f:
-        text = f.read()
-    check("the point's fix fiber/inertialess has substep 2",
-          "fix             move all fiber/inertialess eta0 1.0 substep 2\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6_substep2.csv"))
+    out, head = run_variant("substep", ["--substep", "2"], "fig6_substep2", "substep 2")
     check("the CSV header names the sub-steps", any("fix fiber/inertialess substep 2" in h for h in head),
           "\n".join(head))
     r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--out", out, "--resume"])
@@ -126,15 +133,8 @@ def test_substep_reaches_the_input_and_the_header():
 
 @test
 def test_drift_reaches_the_input_and_the_header():
-    out = os.path.join(TMP, "drift")
-    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
-               "--drift", "5e-4", "--out", out])
-    check("a study with --substep 2 --drift 5e-4 runs (exit 0)", r.returncode == 0, r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6_substep2_drift0.0005", "u_mu5_s1", "in.part0")) as f:
-        text = f.read()
-    check("the point's fix fiber/inertialess has substep 2 drift 0.0005",
-          "fix             move all fiber/inertialess eta0 1.0 substep 2 drift 0.0005\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6_substep2_drift0.0005.csv"))
+    _, head = run_variant("drift", ["--substep", "2", "--drift", "5e-4"], "fig6_substep2_drift0.0005",
+                          "substep 2 drift 0.0005")
     check("the CSV header names the drift bound", any("substep 2 drift 0.0005" in h for h in head), "\n".join(head))
     r = study(["fig6", "--quick", "--drift", "5e-4"])
     check("--drift without --substep is refused (exit 2)", r.returncode == 2 and "--drift" in r.stderr, r.stderr[-300:])
@@ -142,32 +142,16 @@ def test_drift_reaches_the_input_and_the_header():
 
 @test
 def test_scheme_euler_reaches_the_input_and_the_header():
-    out = os.path.join(TMP, "euler")
-    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
-               "--drift", "5e-4", "--scheme", "euler", "--out", out])
-    check("a study with --substep 2 --drift 5e-4 --scheme euler runs (exit 0)", r.returncode == 0,
-          r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6_substep2_drift0.0005_euler", "u_mu5_s1", "in.part0")) as f:
-        text = f.read()
-    check("the point's fix fiber/inertialess has scheme euler substep 2 drift 0.0005",
-          "fix             move all fiber/inertialess eta0 1.0 scheme euler substep 2 drift 0.0005\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6_substep2_drift0.0005_euler.csv"))
+    _, head = run_variant("euler", ["--substep", "2", "--drift", "5e-4", "--scheme", "euler"],
+                          "fig6_substep2_drift0.0005_euler", "scheme euler substep 2 drift 0.0005")
     check("the CSV header names the scheme", "time integration: fix fiber/inertialess scheme euler" in head,
           "\n".join(head))
 
 
 @test
 def test_reuse_factor_reaches_the_input_and_the_header():
-    out = os.path.join(TMP, "reuse")
-    r = study(["fig6", "--quick", "--only", "u_mu5", "--no-plot", "--strain", "2", "--substep", "2",
-               "--reuse-factor", "1e-4", "--out", out])
-    check("a study with --substep 2 --reuse-factor 1e-4 runs (exit 0)", r.returncode == 0,
-          r.stdout[-500:] + r.stderr[-500:])
-    with open(os.path.join(out, "fig6_substep2_reuse0.0001", "u_mu5_s1", "in.part0")) as f:
-        text = f.read()
-    check("the point's fix fiber/inertialess has substep 2 reuse_factor 0.0001",
-          "fix             move all fiber/inertialess eta0 1.0 substep 2 reuse_factor 0.0001\n" in text)
-    head, _ = read_csv(os.path.join(out, "fig6_substep2_reuse0.0001.csv"))
+    out, head = run_variant("reuse", ["--substep", "2", "--reuse-factor", "1e-4"], "fig6_substep2_reuse0.0001",
+                            "substep 2 reuse_factor 0.0001")
     check("the CSV header names the tolerance", "kept factorisations: fix fiber/inertialess reuse_factor 0.0001" in head,
           "\n".join(head))
     for bad in ("0", "1", "-1e-4"):
